@@ -1,0 +1,1 @@
+"""py_trees behaviours: motion primitives, feedback conditions and sim-clock decorators."""

@@ -1,0 +1,1 @@
+"""Simulated worlds behind the MuJoCo HandArm; see :mod:`paperhand.world.base`."""

@@ -1,0 +1,56 @@
+"""The contract between a simulated world and the runner.
+
+A world builds a MuJoCo scene for a task and a robot backend that implements
+:class:`~paperhand.robots.interface.HandArm` over it. Ground truth leaves the world only
+through :meth:`SimWorld.metrics`, which the runner writes to ``result.json`` and behaviours
+never see.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from paperhand.params import Params
+from paperhand.robots.interface import HandArm
+from paperhand.sheet import SheetSpec
+
+
+class SimWorld(abc.ABC):
+    """A running simulated world: a robot to drive and ground truth to evaluate."""
+
+    @property
+    @abc.abstractmethod
+    def robot(self) -> HandArm: ...
+
+    @abc.abstractmethod
+    def metrics(self) -> dict[str, Any]:
+        """Ground-truth measurements for evaluation (JSON-serialisable)."""
+
+    def close(self) -> None:
+        """Release renderers and other resources."""
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """A world a task may name in ``world:``: its parameter model and how to build it.
+
+    ``build(params, sheet, seed)`` returns a fresh :class:`SimWorld`. ``robot`` is the robot
+    registry name the world provides.
+    """
+
+    name: str
+    robot: str
+    params: type[Params]
+    summary: str
+    build: Callable[[Any, SheetSpec, int], SimWorld]
+
+
+WORLDS: dict[str, WorldSpec] = {}
+
+
+def register_world(spec: WorldSpec) -> WorldSpec:
+    WORLDS[spec.name] = spec
+    return spec
