@@ -14,16 +14,32 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 import py_trees
+from pydantic import AfterValidator, ValidationInfo
+from pydantic_core import PydanticCustomError
 
 from paperhand.params import Params
+from paperhand.names import did_you_mean
 
 
-class PointRef(str):
-    """Marker type: a field holding the name of a point the sheet must define."""
+def _check_name(kind: str, context_key: str) -> Callable[[str, ValidationInfo], str]:
+    def check(value: str, info: ValidationInfo) -> str:
+        known = (info.context or {}).get(context_key)
+        if known is not None and value not in known:
+            raise PydanticCustomError(
+                f"unknown_{kind}",
+                "unknown {kind} '{value}'; {hint}",
+                {"kind": kind, "value": value, "hint": did_you_mean(value, known)},
+            )
+        return value
+
+    return check
 
 
-PointName = Annotated[str, PointRef]
-"""Use as a field type for point names; the task language checks them against the sheet."""
+PointName = Annotated[str, AfterValidator(_check_name("point", "points"))]
+"""A field naming a point of the sheet; checked against the task's sheet at validation."""
+
+ColourName = Annotated[str, AfterValidator(_check_name("colour", "colours"))]
+"""A field naming a marker colour; checked against the perception palette at validation."""
 
 Kind = Literal["primitive", "condition"]
 

@@ -6,9 +6,12 @@ collected and raised together as one :class:`TaskFileError`, so a user sees them
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
+
+from paperhand.names import did_you_mean
+
+__all__ = ["Diagnostic", "Mark", "TaskFileError", "did_you_mean"]
 
 
 @dataclass(frozen=True, order=True)
@@ -48,15 +51,3 @@ class TaskFileError(Exception):
     def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
         self.diagnostics = sorted(set(diagnostics), key=lambda d: (d.mark, d.message))
         super().__init__("\n".join(str(d) for d in self.diagnostics))
-
-
-def did_you_mean(word: str, choices: Iterable[str]) -> str:
-    """A "did you mean 'x'?" hint, or a list of the valid choices when nothing is close."""
-    options = sorted(set(choices))
-    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
-    if close:
-        return f"did you mean '{close[0]}'?"
-    if not options:
-        return ""
-    shown = ", ".join(options[:12]) + (", ..." if len(options) > 12 else "")
-    return f"choose one of: {shown}"
