@@ -17,8 +17,8 @@ import py_trees
 from pydantic import AfterValidator, ValidationInfo
 from pydantic_core import PydanticCustomError
 
-from paperhand.params import Params
 from paperhand.names import did_you_mean
+from paperhand.params import Params
 
 
 def _check_name(kind: str, context_key: str) -> Callable[[str, ValidationInfo], str]:

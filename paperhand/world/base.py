@@ -31,6 +31,7 @@ class SimWorld(abc.ABC):
 
     def close(self) -> None:
         """Release renderers and other resources."""
+        return None
 
 
 @dataclass(frozen=True)
