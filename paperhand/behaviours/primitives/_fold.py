@@ -6,7 +6,7 @@ bisector, so a primitive derives it from the two points instead of taking it as 
 
 from __future__ import annotations
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from paperhand.behaviours.registry import PointName
 from paperhand.params import Params
@@ -17,6 +17,12 @@ DUAL_ARM = ("dual-arm",)
 class FoldParams(Params):
     bring: PointName = Field(description="the point (corner) that the fold moves")
     onto: PointName = Field(description="the point it must land on")
+
+    @model_validator(mode="after")
+    def _distinct(self) -> FoldParams:
+        if self.bring == self.onto:
+            raise ValueError(f"cannot fold {self.bring} onto itself: the crease is undefined")
+        return self
 
 
 def fold_label(params: FoldParams) -> str:

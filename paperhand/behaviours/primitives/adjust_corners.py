@@ -11,8 +11,8 @@ from paperhand.behaviours.registry import primitive
 
 
 class AdjustCornersParams(FoldParams):
-    within_mm: float = Field(1.0, gt=0, description="stop when the markers' centroids are this close")
-    gain: float = Field(0.8, gt=0, le=1, description="fraction of the measured error corrected per look")
+    within_mm: float = Field(1.0, gt=0, description="stop at this marker distance")
+    gain: float = Field(0.8, gt=0, le=1, description="error fraction corrected per look")
     press_force_n: float = Field(0.6, gt=0, le=5, description="force on the flap while sliding it")
     max_speed_mm_s: float = Field(20.0, gt=0, le=100, description="fingertip speed limit")
     max_looks: int = Field(40, gt=0, description="camera looks before giving up")

@@ -11,7 +11,7 @@ from paperhand.behaviours.registry import primitive
 
 
 class ApplyFoldParams(FoldParams):
-    press_force_n: float = Field(3.0, gt=0, le=10, description="target force of the pressing finger")
+    press_force_n: float = Field(3.0, gt=0, le=10, description="force of the pressing finger")
     hold_force_n: float = Field(1.5, ge=0, le=5, description="force of the finger fixing the flap")
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed along the crease")
     strokes: int = Field(2, ge=1, le=6, description="passes along the crease")

@@ -11,10 +11,10 @@ from paperhand.behaviours.registry import primitive
 
 
 class CurveAndInsertParams(FoldParams):
-    hold_from_bring_mm: float = Field(55.0, gt=0, description="holding finger, from `bring` along bring→onto")
+    hold_from_bring_mm: float = Field(55.0, gt=0, description="holding finger, from `bring`")
     push_from_bring_mm: float = Field(8.0, ge=0, description="pushing finger start, from `bring`")
-    slide_mm: float = Field(14.0, gt=0, le=40, description="how far the edge is slid to curve the sheet")
-    press_force_n: float = Field(1.5, gt=0, le=5, description="normal force of both fingers while sliding")
+    slide_mm: float = Field(14.0, gt=0, le=40, description="slide that curves the sheet")
+    press_force_n: float = Field(1.5, gt=0, le=5, description="force of both fingers when sliding")
     speed_mm_s: float = Field(20.0, gt=0, le=100, description="slide and insertion speed")
 
 

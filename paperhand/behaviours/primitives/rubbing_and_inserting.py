@@ -13,7 +13,7 @@ from paperhand.behaviours.registry import primitive
 class RubbingAndInsertingParams(FoldParams):
     rub_mm: float = Field(6.0, gt=0, le=20, description="rubbing stroke of the two fingertips")
     rubs: int = Field(3, ge=1, le=10, description="number of rubbing strokes")
-    insert_depth_mm: float = Field(25.0, gt=0, le=80, description="how deep the finger goes into the gap")
+    insert_depth_mm: float = Field(25.0, gt=0, le=80, description="finger depth in the gap")
 
 
 @primitive("rubbing_and_inserting", RubbingAndInsertingParams, robots=DUAL_ARM, label=fold_label)

@@ -1,0 +1,45 @@
+"""Two marked points of the sheet coincide, as the overhead camera measures them."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from paperhand.behaviours.base import Condition
+from paperhand.behaviours.origami_vision import CAMERA, look
+from paperhand.behaviours.registry import PointName, condition
+from paperhand.params import Params
+
+
+class CoincideParams(Params):
+    points: tuple[PointName, PointName] = Field(description="the two points, e.g. [C, A]")
+    within_mm: float = Field(5.0, gt=0, description="largest accepted distance")
+    in_plane: bool = Field(True, description="compare in the table plane, ignoring height")
+    camera: str = Field(CAMERA, description="the camera that measures the markers")
+
+
+@condition(
+    "coincide",
+    CoincideParams,
+    primary="points",
+    robots=("dual-arm",),
+    label=lambda p: f"{p.points[0]}={p.points[1]}",
+)
+class Coincide(Condition[CoincideParams]):
+    """Two marked points of the sheet coincide, as the overhead camera measures them."""
+
+    def evaluate(self) -> tuple[bool, str]:
+        first, second = self.params.points
+        seen = look(self.context, self.params.camera)
+        if first not in seen or second not in seen:
+            missing = [p for p in (first, second) if p not in seen]
+            return False, f"never saw {', '.join(missing)}"
+        delta = seen[first].position - seen[second].position
+        if self.params.in_plane:
+            delta = delta[:2]
+        distance_mm = float(np.linalg.norm(delta) * 1000.0)
+        self.context.signal(f"distance_{first}{second}_mm", distance_mm)
+        stale = [p for p in (first, second) if seen[p].stale]
+        note = f" ({', '.join(stale)} hidden, last seen)" if stale else ""
+        message = f"{first}–{second} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
+        return distance_mm <= self.params.within_mm, message
