@@ -1,0 +1,1 @@
+"""Ways to see a run: live terminal tree, HTML replay, plots, video, BehaviorTree.CPP XML."""
