@@ -25,6 +25,7 @@ MAX_DEPTH = 200
 MAX_NODES = 100_000
 MAX_BYTES = 2 * 1024 * 1024
 MAX_NUMBER_DIGITS = 1000
+UNKNOWN_MARK = Mark("<unknown>", 1, 1)
 
 _NULL = re.compile(r"~|null|Null|NULL")
 _BOOL = {"true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
@@ -44,28 +45,34 @@ _TAG_HINT = (
 
 
 class YMap(dict):
-    """A YAML mapping: a plain ``dict`` of the values, plus where each part is in the text."""
+    """A YAML mapping: a plain ``dict`` of the values, plus where each part is in the text.
+
+    Built like a ``dict``; the marks default to "unknown" until the loader (or a caller) sets them.
+    """
 
     mark: Mark
     key_marks: dict[str, Mark]
     value_marks: dict[str, Mark]
 
-    def __init__(self, mark: Mark) -> None:
-        super().__init__()
-        self.mark = mark
+    def __init__(self, items: Any = (), /) -> None:
+        super().__init__(items)
+        self.mark = UNKNOWN_MARK
         self.key_marks = {}
         self.value_marks = {}
 
 
 class YSeq(list):
-    """A YAML sequence: a plain ``list`` of the values, plus where each item is in the text."""
+    """A YAML sequence: a plain ``list`` of the values, plus where each item is in the text.
+
+    Built like a ``list``; the marks default to "unknown" until the loader (or a caller) sets them.
+    """
 
     mark: Mark
     item_marks: list[Mark]
 
-    def __init__(self, mark: Mark) -> None:
-        super().__init__()
-        self.mark = mark
+    def __init__(self, items: Any = (), /) -> None:
+        super().__init__(items)
+        self.mark = UNKNOWN_MARK
         self.item_marks = []
 
 
@@ -99,7 +106,7 @@ def mark_of(document: Any, loc: Sequence[str | int], *, key: bool = False) -> Ma
     value's. Where the path leaves the document, the mark of the nearest enclosing node.
     """
     if not isinstance(document, (YMap, YSeq)):
-        return Mark("<unknown>", 1, 1)
+        return UNKNOWN_MARK
     mark = document.mark
     node: Any = document
     for position, part in enumerate(loc):
@@ -260,7 +267,8 @@ class _Builder:
                     raise self.fail(self.too_deep(mark))
                 self.count(1, mark)
                 is_map = isinstance(event, events.MappingStartEvent)
-                container = YMap(mark) if is_map else YSeq(mark)
+                container = YMap() if is_map else YSeq()
+                container.mark = mark
                 if event.anchor is not None:
                     self.open_anchor(event.anchor, mark)
                 stack.append(_Open(container, event.anchor, depth))
@@ -494,22 +502,21 @@ class _Builder:
             f"the file contains the character U+{code:04X}, which YAML does not allow",
             expected="printable text",
             found=f"U+{code:04X}",
-            hint="remove it; write control characters in double quotes as escapes, e.g. \"\\t\"",
+            hint='remove it; write control characters in double quotes as escapes, e.g. "\\t"',
         )
 
 
 def _copy(value: Any) -> Any:
     """A fresh copy of an anchored value, so that aliases never share mutable containers."""
     if isinstance(value, YMap):
-        copy = YMap(value.mark)
-        for key, item in value.items():
-            copy[key] = _copy(item)
+        copy = YMap((key, _copy(item)) for key, item in value.items())
+        copy.mark = value.mark
         copy.key_marks = dict(value.key_marks)
         copy.value_marks = dict(value.value_marks)
         return copy
     if isinstance(value, YSeq):
-        copy_seq = YSeq(value.mark)
-        copy_seq.extend(_copy(item) for item in value)
+        copy_seq = YSeq(_copy(item) for item in value)
+        copy_seq.mark = value.mark
         copy_seq.item_marks = list(value.item_marks)
         return copy_seq
     return value
