@@ -1,0 +1,32 @@
+"""The video observer writes an mp4 at a frame rate of robot time, captioned."""
+
+from __future__ import annotations
+
+import cv2
+import pytest
+
+from paperhand.views.video import VideoWriter
+from tests._trace_double import ScriptedHand, run, sample_tree
+
+
+def test_video_has_one_frame_per_period_of_robot_time(tmp_path):
+    robot = ScriptedHand(image_size=(160, 120))
+    video = VideoWriter(tmp_path / "out.mp4", "top", fps=25)
+    run(sample_tree(), robot, [video])
+    capture = cv2.VideoCapture(str(tmp_path / "out.mp4"))
+    frames = []
+    while True:
+        ok, image = capture.read()
+        if not ok:
+            break
+        frames.append(image)
+    assert len(frames) == video.frames_written == int(robot.time_s * 25) + 1
+    assert frames[0].shape == (120, 160, 3)
+    assert capture.get(cv2.CAP_PROP_FPS) == pytest.approx(25)
+    caption_band = frames[0][:20].mean()
+    assert caption_band < 40 and frames[0][:20].max() > 200
+
+
+def test_unknown_camera_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="no camera 'side'"):
+        run(sample_tree(), ScriptedHand(), [VideoWriter(tmp_path / "x.mp4", "side")])
