@@ -1,0 +1,148 @@
+"""PNG figures of a run, drawn like the seeds' own (matplotlib, Agg backend).
+
+- ``fingertip_y.png``: overlap detection and fingertip y over time (Senoo et al. Figs. 10–11)
+- ``fingertip_xy.png``: each fingertip's path in the x–y plane (Senoo et al. Fig. 12)
+- ``fingertip_force_z.png``: force and position along z of each fingertip, with the impedance
+  controller's set-points when published (Namiki & Yokosawa Fig. 10)
+- ``corner_distance.png``: corner distances and errors over time (folds)
+- ``signals.png``: every published signal
+
+A figure is drawn only when the trace holds its data. Signal names: docs/trace-format.md.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from matplotlib.figure import Figure
+
+from paperhand.trace.reader import Trace, read_trace
+
+OVERLAP_SIGNALS = ("overlap_detected", "sheets_in_view")
+CORNER_PREFIXES = ("corner_",)
+MAX_SIGNAL_PANELS = 12
+
+
+def _subplots(rows: int, cols: int, figsize: tuple[float, float], **options: Any) -> Any:
+    """A figure of its own (no pyplot state) and its axes as a 2-D array."""
+    figure = Figure(figsize=figsize)
+    return figure, figure.subplots(rows, cols, squeeze=False, **options)
+
+
+def _signals(trace: Trace, prefixes: tuple[str, ...]) -> list[str]:
+    return [name for name in trace.signal_names if name.startswith(prefixes)]
+
+
+def _fingertip_y(trace: Trace) -> Figure | None:
+    if not trace.fingertips:
+        return None
+    overlap = [name for name in OVERLAP_SIGNALS if name in trace.signal_changes]
+    rows = 2 if overlap else 1
+    figure, axes = _subplots(rows, 1, (8, 2.6 * rows + 0.6), sharex=True,
+                             height_ratios=[1, 2][-rows:])
+    if overlap:
+        axis = axes[0, 0]
+        for name in overlap:
+            axis.step(trace.times, trace.signal(name), where="post", label=name)
+        axis.set_ylabel("sheets / overlap")
+        axis.legend(loc="upper right", fontsize="small")
+        axis.set_title("Overlap detection (Senoo Fig. 10)")
+    axis = axes[-1, 0]
+    for name in trace.fingertips:
+        axis.plot(trace.times, trace.fingertip(name)[0][:, 1] * 1000, label=name)
+    axis.set_xlabel("time [s]")
+    axis.set_ylabel("fingertip y [mm]")
+    axis.set_title("Fingertip y over time (Senoo Fig. 11)")
+    axis.legend(loc="upper right", fontsize="small")
+    return figure
+
+
+def _fingertip_xy(trace: Trace) -> Figure | None:
+    tips = trace.fingertips
+    if not tips:
+        return None
+    figure, axes = _subplots(1, len(tips), (4 * len(tips), 4))
+    for axis, name in zip(axes[0], tips, strict=True):
+        path = trace.fingertip(name)[0] * 1000
+        axis.plot(path[:, 0], path[:, 1], linewidth=0.8)
+        axis.plot(path[:1, 0], path[:1, 1], "o", label="start")
+        axis.set_aspect("equal", adjustable="datalim")
+        axis.set_xlabel("x [mm]")
+        axis.set_ylabel("y [mm]")
+        axis.set_title(f"{name}: x–y path (Senoo Fig. 12)")
+        axis.legend(fontsize="small")
+    return figure
+
+
+def _force_z(trace: Trace) -> Figure | None:
+    tips = trace.fingertips
+    if not tips:
+        return None
+    figure, axes = _subplots(len(tips), 2, (10, 2.4 * len(tips) + 0.6), sharex=True)
+    for row, name in enumerate(tips):
+        positions, forces = trace.fingertip(name)
+        force_axis, position_axis = axes[row]
+        force_axis.plot(trace.times, forces[:, 2], label="measured")
+        position_axis.plot(trace.times, positions[:, 2] * 1000, label="measured")
+        for signal in _signals(trace, ("impedance_",)):
+            if not signal.endswith(f".{name}"):
+                continue
+            target = force_axis if "force" in signal else position_axis
+            target.plot(trace.times, trace.signal(signal), "--", label=signal.split(".")[0])
+        force_axis.set_ylabel(f"{name}\nforce z [N]")
+        position_axis.set_ylabel("position z [mm]")
+        force_axis.legend(fontsize="small")
+        position_axis.legend(fontsize="small")
+    axes[0, 0].set_title("Fingertip force along z (Namiki Fig. 10 a–b)")
+    axes[0, 1].set_title("Fingertip position along z (Namiki Fig. 10 c–d)")
+    axes[-1, 0].set_xlabel("time [s]")
+    axes[-1, 1].set_xlabel("time [s]")
+    return figure
+
+
+def _panels(trace: Trace, names: list[str], title: str) -> Figure | None:
+    names = names[:MAX_SIGNAL_PANELS]
+    if not names:
+        return None
+    figure, axes = _subplots(len(names), 1, (8, 1.8 * len(names) + 0.8), sharex=True)
+    for axis, name in zip(axes[:, 0], names, strict=True):
+        axis.step(trace.times, trace.signal(name), where="post")
+        axis.set_ylabel(name, fontsize="small")
+    axes[0, 0].set_title(title)
+    axes[-1, 0].set_xlabel("time [s]")
+    return figure
+
+
+FIGURES: dict[str, Callable[[Trace], Figure | None]] = {
+    "fingertip_y": _fingertip_y,
+    "fingertip_xy": _fingertip_xy,
+    "fingertip_force_z": _force_z,
+    "corner_distance": lambda trace: _panels(
+        trace, _signals(trace, CORNER_PREFIXES), "Corner distance over time"),
+    "signals": lambda trace: _panels(trace, trace.signal_names, "Signals"),
+}
+
+
+def plot_run(run_dir: str | os.PathLike[str],
+             out_dir: str | os.PathLike[str] | None = None) -> list[Path]:
+    """Draw the figures of a traced run into ``out_dir`` (default ``RUN_DIR/plots``)."""
+    trace = read_trace(run_dir)
+    target = Path(out_dir) if out_dir is not None else trace.directory / "plots"
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    if trace.ticks < 2:
+        return written
+    suffix = "" if trace.complete else " (run did not finish)"
+    for name, draw in FIGURES.items():
+        figure = draw(trace)
+        if figure is None:
+            continue
+        figure.suptitle(f"{trace.header.get('task', '')}{suffix}", fontsize="small")
+        figure.tight_layout()
+        path = target / f"{name}.png"
+        figure.savefig(path, dpi=110)
+        written.append(path)
+    return written

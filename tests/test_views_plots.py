@@ -1,0 +1,25 @@
+"""Plots of a traced run: the seeds' figures, drawn from whatever the trace holds."""
+
+from __future__ import annotations
+
+import matplotlib.image
+
+from paperhand.trace.writer import TraceWriter
+from paperhand.views.plots import plot_run
+from tests._trace_double import ScriptedHand, run, sample_tree
+
+
+def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)])
+    paths = plot_run(tmp_path)
+    names = sorted(path.name for path in paths)
+    assert names == ["corner_distance.png", "fingertip_force_z.png", "fingertip_xy.png",
+                     "fingertip_y.png", "signals.png"]
+    for path in paths:
+        image = matplotlib.image.imread(path)
+        assert image.shape[0] > 200 and image.std() > 0.05
+
+
+def test_a_truncated_run_still_plots(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)], stop_after=5)
+    assert len(plot_run(tmp_path, tmp_path / "figs")) >= 3
