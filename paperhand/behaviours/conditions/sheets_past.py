@@ -1,0 +1,50 @@
+"""``sheets_past``: how many sheets the stack camera sees past x_thd, against bounds."""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import Field, model_validator
+
+from paperhand.behaviours import stack_vision
+from paperhand.behaviours.base import Condition
+from paperhand.behaviours.registry import condition
+from paperhand.behaviours.stack_vision import StackCamera
+
+
+class SheetsPastParams(StackCamera):
+    at_least: int | None = Field(None, ge=0, description="holds when the count is ≥ this")
+    at_most: int | None = Field(None, ge=0, description="holds when the count is ≤ this")
+    x_thd_mm: float = Field(8.0, gt=0.0, le=200.0, description="threshold past the rest edge")
+
+    @model_validator(mode="after")
+    def _bounded(self) -> SheetsPastParams:
+        if self.at_least is None and self.at_most is None:
+            raise ValueError("give at_least, at_most or both")
+        low, high = self.at_least, self.at_most
+        if low is not None and high is not None and low > high:
+            raise ValueError(f"at_least {low} > at_most {high}")
+        return self
+
+
+def _label(p: SheetsPastParams) -> str:
+    low = "" if p.at_least is None else f"≥{p.at_least}"
+    high = "" if p.at_most is None else f"≤{p.at_most}"
+    return " ".join(s for s in (low, high) if s)
+
+
+@condition(
+    "sheets_past", SheetsPastParams, primary="at_least", robots=("senoo-hand",), label=_label
+)
+class SheetsPast(Condition[SheetsPastParams]):
+    """Sheets past x_thd, counted from the marker area in the stack camera's image."""
+
+    def evaluate(self) -> tuple[bool, str]:
+        p = self.params
+        strips = stack_vision.strips_past(self.context, p, p.x_thd_mm)
+        count = math.floor(strips + 0.5)
+        self.context.signal("sheets_past", count)
+        holds = (p.at_least is None or count >= p.at_least) and (
+            p.at_most is None or count <= p.at_most
+        )
+        return holds, f"{count} sheet(s) past x_thd ({strips:.2f} strips)"

@@ -1,0 +1,71 @@
+"""Hand-over of a finger between stroke primitives, on stroke boundaries.
+
+``context.memory["strokes"]`` maps a joint group to the :class:`PeriodicStroke` last handed to
+the robot for it. A primitive that takes a finger asks the running stroke to stop at its next
+boundary and starts its own stroke there, so a finger never jumps mid-stroke. Counts of
+strokes sent go to ``context.signals`` as ``<counter>`` (e.g. ``feed_ops``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from paperhand.behaviours.context import RunContext
+from paperhand.robots.periodic import PeriodicStroke, Sinusoid
+
+MEMORY_KEY = "strokes"
+
+
+def running(context: RunContext, group: str) -> PeriodicStroke | None:
+    return context.memory.setdefault(MEMORY_KEY, {}).get(group)
+
+
+def stop(context: RunContext, group: str, now: float) -> float:
+    """Stop ``group``'s stroke at its next boundary; returns when the finger is at rest there."""
+    stroke = running(context, group)
+    if stroke is None:
+        return now
+    return max(now, stroke.stop_at_next_boundary(now))
+
+
+def rest_posture(context: RunContext, group: str) -> np.ndarray:
+    """Where ``group`` rests: the boundary of its last stroke, or where it is now."""
+    stroke = running(context, group)
+    if stroke is None:
+        return context.robot.joint_positions(group)
+    return stroke.sinusoid.boundary_posture
+
+
+def start(
+    context: RunContext,
+    group: str,
+    sinusoid: Sinusoid,
+    now: float,
+    strokes: int | None,
+    approach_s: float,
+    not_before_s: float = 0.0,
+) -> PeriodicStroke:
+    """Start ``strokes`` periods on ``group`` at its next boundary (after an approach)."""
+    begin = max(stop(context, group, now), not_before_s)
+    origin = rest_posture(context, group)
+    if running(context, group) is None or not np.allclose(origin, sinusoid.boundary_posture):
+        approach = approach_s
+    else:
+        approach = 0.0
+    stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach)
+    context.memory[MEMORY_KEY][group] = stroke
+    context.robot.set_joint_reference(group, stroke)
+    return stroke
+
+
+def hold(
+    context: RunContext, group: str, posture: np.ndarray, now: float, approach_s: float
+) -> PeriodicStroke:
+    """Bring ``group`` to ``posture`` after its current stroke's boundary and keep it there."""
+    zeros = np.zeros_like(posture, dtype=float)
+    still = Sinusoid(zeros, np.asarray(posture, dtype=float), zeros, 1.0)
+    return start(context, group, still, now, 0, approach_s)
+
+
+def count(context: RunContext, counter: str, strokes: int) -> None:
+    context.signal(counter, context.signals.get(counter, 0.0) + strokes)

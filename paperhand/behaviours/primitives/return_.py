@@ -1,0 +1,48 @@
+"""``return``: strokes of the return finger behind the protruding sheets, pushing all but the
+top one back onto the stack while the feed finger rests pressing the top sheet."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from paperhand.behaviours import finger_strokes
+from paperhand.behaviours.base import Primitive
+from paperhand.behaviours.registry import primitive
+from paperhand.behaviours.stroke_params import ReturnStroke
+
+FEED = "feed_finger"
+RETURN = "return_finger"
+
+
+class ReturnParams(ReturnStroke):
+    pass
+
+
+@primitive("return", ReturnParams, robots=("senoo-hand",), label=lambda p: f"{p.strokes}")
+class Return(Primitive[ReturnParams]):
+    """Return-finger strokes (Table 1) with the feed finger stopped on its boundary."""
+
+    def start(self) -> None:
+        p, ctx = self.params, self.context
+        self.counted = 0
+        feed_at_rest = finger_strokes.stop(ctx, FEED, self.now)
+        self.stroke = finger_strokes.start(
+            ctx, RETURN, p.sinusoid(), self.now, p.strokes, p.approach_s, feed_at_rest
+        )
+
+    def step(self) -> Status:
+        self._count()
+        if self.stroke.finished(self.now):
+            return self.succeed(f"{self.params.strokes} stroke(s)")
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and hasattr(self, "stroke"):
+            finger_strokes.stop(self.context, RETURN, self.now)
+            self._count()
+
+    def _count(self) -> None:
+        done = self.stroke.strokes_done(self.now)
+        if done > self.counted:
+            finger_strokes.count(self.context, "return_ops", done - self.counted)
+            self.counted = done
