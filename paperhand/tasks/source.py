@@ -9,6 +9,7 @@ Scalars follow YAML 1.2's core schema: only ``true``/``false`` are booleans, so 
 
 from __future__ import annotations
 
+import codecs
 import math
 import os
 import re
@@ -137,12 +138,13 @@ def _too_big(filename: str) -> Diagnostic:
 
 def _decode(data: bytes, filename: str) -> str:
     try:
-        return data.decode("utf-8-sig")
+        return data.removeprefix(codecs.BOM_UTF8).decode("utf-8")
     except UnicodeDecodeError as error:
+        data = data.removeprefix(codecs.BOM_UTF8)
         start = error.start
         line_start = data.rfind(b"\n", 0, start) + 1
         line = data.count(b"\n", 0, start) + 1
-        col = len(data[line_start:start].decode("utf-8-sig", errors="replace")) + 1
+        col = len(data[line_start:start].decode("utf-8")) + 1
         raise TaskFileError(
             [
                 Diagnostic(
@@ -210,6 +212,8 @@ class _Builder:
             parser.dispose()
 
     def parse(self, parser: yaml.SafeLoader) -> Any:
+        if self.is_blank():
+            raise self.fail(self.empty())
         parser.get_event()
         if parser.check_event(events.StreamEndEvent):
             raise self.fail(self.empty())
@@ -223,8 +227,6 @@ class _Builder:
                 )
             )
         document = self.build(parser)
-        if document is None and self.is_blank_document():
-            raise self.fail(self.empty())
         parser.get_event()
         if not parser.check_event(events.StreamEndEvent):
             second = parser.peek_event()
@@ -241,7 +243,8 @@ class _Builder:
             raise TaskFileError(self.diagnostics)
         return document
 
-    def is_blank_document(self) -> bool:
+    def is_blank(self) -> bool:
+        """True if every line is blank, a comment or a document marker (no content at all)."""
         lines = (line.split("#", 1)[0].strip() for line in self.text.splitlines())
         return all(line in ("", "---", "...") for line in lines)
 
