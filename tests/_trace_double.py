@@ -130,7 +130,7 @@ class CornerNear(Condition[CornerParams]):
     """Holds once the (scripted) corner distance is below a bound."""
 
     def evaluate(self) -> tuple[bool, str]:
-        distance = max(0.0, 30.0 - 100.0 * self.now)
+        distance = max(0.0, 30.0 - 60.0 * self.now)
         self.context.signal("corner_distance_mm", distance)
         return distance <= self.params.within_mm, f"corner at {distance:.1f} mm"
 
