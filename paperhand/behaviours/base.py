@@ -66,7 +66,6 @@ class Node(py_trees.behaviour.Behaviour, Generic[P]):
     def fail(self, reason: str) -> Status:
         """Finish with FAILURE and say why (the reason reaches the trace and the result)."""
         self.feedback_message = reason
-        self.context.event(self.name, "failed", reason)
         return Status.FAILURE
 
     def succeed(self, message: str = "") -> Status:
@@ -74,15 +73,32 @@ class Node(py_trees.behaviour.Behaviour, Generic[P]):
         return Status.SUCCESS
 
 
+_ENDINGS = {Status.SUCCESS: "succeeded", Status.FAILURE: "failed", Status.INVALID: "stopped"}
+
+
 class Primitive(Node[P]):
-    """A motion primitive: runs over many ticks and always ends, bounded in robot time."""
+    """A motion primitive: runs over many ticks and always ends, bounded in robot time.
+
+    It reports ``started`` and ``succeeded``/``failed``/``stopped`` events to the run context,
+    from which the runner measures per-primitive durations and traces build their event log.
+    """
 
     max_duration_s: float = 30.0
+    started_at: float = 0.0
+    active: bool = False
 
     def initialise(self) -> None:
         self.started_at = self.now
+        self.active = True
         self.context.event(self.name, "started", "")
         self.start()
+
+    def stop(self, new_status: Status = Status.INVALID) -> None:
+        super().stop(new_status)
+        if self.active:
+            self.active = False
+            self.context.event(self.name, _ENDINGS.get(new_status, "stopped"),
+                               self.feedback_message)
 
     def update(self) -> Status:
         if self.now - self.started_at > self.max_duration_s:

@@ -1,0 +1,260 @@
+"""The ``paperhand`` command line.
+
+Exit codes: 0 success; 1 the task ran and failed; 2 invalid input (task file, arguments);
+3 the run ended in ERROR (robot fault, missing world).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, NoReturn
+
+import typer
+from rich.console import Console
+
+from paperhand.tasks.diagnostics import TaskFileError
+
+if TYPE_CHECKING:
+    from paperhand.tasks.graph import TaskGraph
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    rich_markup_mode=None,
+    help="Robot paper-handling tasks written as YAML task graphs of motion primitives.",
+)
+err = Console(stderr=True, highlight=False, soft_wrap=True)
+out = Console(highlight=False, soft_wrap=True)
+
+EXIT = {"SUCCESS": 0, "FAILURE": 1, "INVALID": 2, "ERROR": 3}
+
+
+def die(message: str, code: int = 2) -> NoReturn:
+    err.print(f"paperhand: {message}", markup=False)
+    raise typer.Exit(code)
+
+
+def _overrides(values: list[str]) -> dict[str, str]:
+    pairs: dict[str, str] = {}
+    for item in values:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            die(f"--set expects KEY=VALUE, got '{item}'")
+        pairs[key.strip()] = value.strip()
+    return pairs
+
+
+Overrides = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="override a task parameter: --set sheets=5 (repeatable)"),
+]
+
+
+@app.command()
+def validate(
+    files: Annotated[list[Path], typer.Argument(help="task or library files")],
+) -> None:
+    """Check task files; print every problem with file:line:col.
+
+    Example: paperhand validate my_fold.yaml paperhand:folds.yaml
+    """
+    from paperhand.tasks.library_check import validate_file
+
+    bad = 0
+    for file in files:
+        try:
+            kind = validate_file(file)
+            out.print(f"{file}: ok ({kind})", markup=False)
+        except TaskFileError as error:
+            bad += 1
+            err.print(str(error), markup=False)
+    if bad:
+        raise typer.Exit(2)
+
+
+@app.command()
+def tree(
+    task: Annotated[str, typer.Argument(help="task file or shipped task name")],
+    format: Annotated[str, typer.Option("--format", "-f",
+                                        help="unicode, ascii, dot, svg, png or btcpp-xml")] = "unicode",
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="write to a file")] = None,
+    overrides: Overrides = None,
+) -> None:
+    """Show the compiled behaviour tree of a task.
+
+    Example: paperhand tree valley-fold --format svg -o valley.svg
+    """
+    from paperhand.tasks.compiler import compile_task
+    from paperhand.tree_views import render_tree
+
+    graph = _load_or_die(task, overrides)
+    try:
+        text = render_tree(compile_task(graph), format)
+    except ValueError as error:
+        die(str(error))
+    if output is None:
+        if isinstance(text, bytes):
+            die(f"--format {format} is binary; write it to a file with -o FILE")
+        out.print(text, markup=False)
+    else:
+        output.write_bytes(text if isinstance(text, bytes) else text.encode())
+        err.print(f"wrote {output}", markup=False)
+
+
+@app.command()
+def primitives(
+    format: Annotated[str, typer.Option("--format", "-f", help="table or json")] = "table",
+) -> None:
+    """List every registered primitive and condition with its parameters.
+
+    Example: paperhand primitives --format json
+    """
+    from paperhand.primitive_docs import describe_all, print_table
+
+    if format == "json":
+        out.print(json.dumps(describe_all(), indent=2), markup=False)
+    elif format == "table":
+        print_table(out)
+    else:
+        die(f"unknown --format '{format}'; choose table or json")
+
+
+@app.command()
+def schema(
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="write to a file")] = None,
+) -> None:
+    """Print a JSON Schema of the task language, for editor completion.
+
+    Example: paperhand schema -o paperhand.schema.json
+    """
+    from paperhand.tasks.json_schema import task_json_schema
+
+    text = json.dumps(task_json_schema(), indent=2)
+    if output is None:
+        out.print(text, markup=False)
+    else:
+        output.write_text(text + "\n")
+        err.print(f"wrote {output}", markup=False)
+
+
+@app.command()
+def tasks() -> None:
+    """List the shipped tasks (names usable in place of a file)."""
+    from paperhand.tasks.load import LIBRARY_DIR
+    from paperhand.tasks.source import load_file
+
+    for path in sorted(LIBRARY_DIR.glob("*.yaml")):
+        doc, _ = load_file(path)
+        if isinstance(doc, dict) and doc.get("schema") == "paperhand/task@1":
+            out.print(f"{doc.get('name', path.stem):24} {path.name}", markup=False)
+
+
+@app.command()
+def run(
+    task: Annotated[str, typer.Argument(help="task file or shipped task name")],
+    seed: Annotated[int, typer.Option(help="random seed of the world")] = 0,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="output folder")] = None,
+    overrides: Overrides = None,
+    trace: Annotated[bool, typer.Option(help="record a tick trace in the output folder")] = False,
+    live: Annotated[bool, typer.Option(help="show the tree live in the terminal")] = False,
+    video: Annotated[Path | None, typer.Option(help="write an mp4 of a camera")] = None,
+    video_camera: Annotated[str | None, typer.Option(help="camera for --video")] = None,
+    video_fps: Annotated[float, typer.Option(help="frames per simulated second")] = 30.0,
+) -> None:
+    """Run a task in its simulated world and write OUT/result.json.
+
+    Example: paperhand run sheet-separation --seed 1 --out runs/sep1
+    """
+    from paperhand.run_command import run_command
+
+    code = run_command(task, seed, out_dir, _overrides(overrides or []), trace=trace, live=live,
+                       video=video, video_camera=video_camera, video_fps=video_fps)
+    raise typer.Exit(code)
+
+
+@app.command()
+def batch(
+    task: Annotated[str, typer.Argument(help="task file or shipped task name")],
+    trials: Annotated[int, typer.Option(min=1, help="number of trials (seeds)")] = 10,
+    workers: Annotated[int, typer.Option(min=1, help="parallel processes")] = 2,
+    out_dir: Annotated[Path | None, typer.Option("--out", help="output folder")] = None,
+    first_seed: Annotated[int, typer.Option(help="seed of the first trial")] = 1,
+    overrides: Overrides = None,
+) -> None:
+    """Run independent seeds in parallel and summarise them.
+
+    Writes OUT/trials.jsonl (one row per finished trial, kept on Ctrl-C) and OUT/summary.json.
+    Example: paperhand batch valley-fold --trials 10 --workers 2 --out runs/vf
+    """
+    from paperhand.batch import run_batch
+
+    _load_or_die(task, overrides)
+    directory = out_dir or Path("runs") / f"batch-{Path(task).stem}"
+    raise typer.Exit(run_batch(task, trials, workers, directory, first_seed,
+                               _overrides(overrides or []), out, err))
+
+
+@app.command()
+def replay(
+    run_dir: Annotated[Path, typer.Argument(help="output folder of a run made with --trace")],
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="HTML file")] = None,
+) -> None:
+    """Write a self-contained HTML report to step through a traced run.
+
+    Example: paperhand replay runs/sep1 -o sep1.html
+    """
+    from paperhand.views.replay import write_report
+
+    target = output or run_dir / "report.html"
+    try:
+        write_report(run_dir, target)
+    except (FileNotFoundError, ValueError) as error:
+        die(str(error))
+    err.print(f"wrote {target}", markup=False)
+
+
+@app.command()
+def plot(
+    run_dir: Annotated[Path, typer.Argument(help="output folder of a run made with --trace")],
+) -> None:
+    """Draw the seeds' figures for a traced run as PNG files in the run folder.
+
+    Example: paperhand plot runs/sep1
+    """
+    from paperhand.views.plots import plot_run
+
+    try:
+        paths = plot_run(run_dir)
+    except (FileNotFoundError, ValueError) as error:
+        die(str(error))
+    for path in paths:
+        out.print(str(path), markup=False)
+
+
+def _load_or_die(task: str, overrides: list[str] | None) -> TaskGraph:
+    from paperhand.session import TaskNotFound, load
+
+    try:
+        return load(task, _overrides(overrides or []))
+    except TaskNotFound as error:
+        die(str(error))
+    except TaskFileError as error:
+        err.print(str(error), markup=False)
+        raise typer.Exit(2) from None
+
+
+def main() -> None:
+    try:
+        app()
+    except TaskFileError as error:
+        err.print(str(error), markup=False)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        err.print("paperhand: interrupted", markup=False)
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()

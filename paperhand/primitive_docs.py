@@ -1,0 +1,72 @@
+"""What ``paperhand primitives`` prints: every primitive and condition, with its parameters."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+from paperhand.behaviours.registry import NodeSpec, specs
+
+
+def _unit(name: str, extra: Any) -> str:
+    if isinstance(extra, dict) and "unit" in extra:
+        return str(extra["unit"])
+    for suffix, unit in (("_mm", "mm"), ("_s", "s"), ("_n", "N"), ("_rad", "rad"),
+                         ("_hz", "Hz"), ("_deg", "deg"), ("_m", "m")):
+        if name.endswith(suffix):
+            return unit
+    return ""
+
+
+def _type_name(annotation: Any) -> str:
+    text = getattr(annotation, "__name__", None) or str(annotation)
+    return text.replace("typing.", "").replace("Annotated[str, AfterValidator", "str")
+
+
+def describe(spec: NodeSpec) -> dict[str, Any]:
+    params = []
+    for name, field in spec.params.model_fields.items():
+        required = field.is_required()
+        params.append({
+            "name": field.alias or name,
+            "type": _type_name(field.annotation),
+            "unit": _unit(name, field.json_schema_extra),
+            "required": required,
+            "default": None if required else _plain(field.get_default(call_default_factory=True)),
+            "doc": field.description or "",
+        })
+    return {"name": spec.name, "kind": spec.kind, "robots": list(spec.robots),
+            "summary": spec.summary, "primary": spec.primary, "params": params}
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, tuple | list):
+        return [_plain(v) for v in value]
+    if isinstance(value, str | int | float | bool) or value is None:
+        return value
+    return str(value)
+
+
+def describe_all() -> list[dict[str, Any]]:
+    return [describe(s) for s in specs().values()]
+
+
+def print_table(console: Console) -> None:
+    for kind in ("primitive", "condition"):
+        table = Table(title=f"{kind}s", show_lines=True, expand=False)
+        for column in ("name", "robots", "parameters", "what it does"):
+            table.add_column(column, overflow="fold")
+        for entry in describe_all():
+            if entry["kind"] != kind:
+                continue
+            lines = []
+            for p in entry["params"]:
+                unit = f" [{p['unit']}]" if p["unit"] else ""
+                default = " (required)" if p["required"] else f" = {p['default']!r}"
+                lines.append(f"{p['name']}: {p['type']}{unit}{default}"
+                             + (f" — {p['doc']}" if p["doc"] else ""))
+            table.add_row(entry["name"], ", ".join(entry["robots"]) or "any",
+                          "\n".join(lines) or "—", entry["summary"])
+        console.print(table)

@@ -1,0 +1,87 @@
+"""``paperhand run``: one run with its observers, a summary table, and the exit code."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+from paperhand.tasks.observer import RunObserver
+
+EXIT = {"SUCCESS": 0, "FAILURE": 1, "INVALID": 2, "ERROR": 3}
+
+
+def _observers(
+    out_dir: Path, timeout_s: float, console: Console, *, trace: bool, live: bool,
+    video: Path | None, video_camera: str | None, video_fps: float,
+) -> list[RunObserver]:
+    watchers: list[RunObserver] = []
+    if trace:
+        from paperhand.trace.writer import TraceWriter
+
+        watchers.append(TraceWriter(out_dir))
+    if video is not None:
+        from paperhand.views.video import VideoWriter
+
+        watchers.append(VideoWriter(video, camera=video_camera, fps=video_fps))
+    if live:
+        from paperhand.views.live import LiveView
+
+        watchers.append(LiveView(console))
+    elif console.is_terminal:
+        from paperhand.progress import ProgressObserver
+
+        watchers.append(ProgressObserver(timeout_s, console))
+    return watchers
+
+
+def summary_table(result: dict[str, Any]) -> Table:
+    table = Table(title=f"{result['task']} — seed {result['seed']}", show_header=False)
+    table.add_column("what")
+    table.add_column("value", overflow="fold")
+    table.add_row("status", str(result["status"]))
+    table.add_row("reason", str(result["reason"]))
+    sim, wall = result.get("sim_time_s", 0.0), result.get("wall_time_s", 0.0)
+    table.add_row("time", f"{sim:.2f} s simulated in {wall:.2f} s "
+                  f"(×{sim / wall if wall else 0:.2f} real time)")
+    for key, value in sorted(result.get("metrics", {}).items()):
+        table.add_row(key, f"{value:.3f}" if isinstance(value, float) else str(value))
+    return table
+
+
+def run_command(
+    task: str, seed: int, out_dir: Path | None, overrides: dict[str, str], *, trace: bool,
+    live: bool, video: Path | None, video_camera: str | None, video_fps: float,
+) -> int:
+    from paperhand.session import TaskNotFound, load, run
+
+    err = Console(stderr=True, highlight=False)
+    out = Console(highlight=False)
+    try:
+        graph = load(task, overrides)
+    except TaskNotFound as error:
+        err.print(f"paperhand: {error}", markup=False)
+        return 2
+    except Exception as error:  # TaskFileError: printed in full, no traceback
+        from paperhand.tasks.diagnostics import TaskFileError
+
+        if not isinstance(error, TaskFileError):
+            raise
+        err.print(str(error), markup=False)
+        if out_dir is not None:
+            run(task, seed, out_dir, overrides)  # records the INVALID result
+        return 2
+    directory = out_dir or Path("runs") / f"{graph.name}-seed{seed}"
+    if (trace or video) and out_dir is None:
+        err.print(f"writing to {directory}", markup=False)
+
+    def factory(folder: Path) -> list[RunObserver]:
+        return _observers(folder, graph.timeout_s, err, trace=trace, live=live, video=video,
+                          video_camera=video_camera, video_fps=video_fps)
+
+    result = run(task, seed, directory, overrides, observers=factory)
+    out.print(summary_table(result))
+    err.print(f"result: {directory / 'result.json'}", markup=False)
+    return EXIT.get(result["status"], 3)

@@ -1,0 +1,241 @@
+"""Expansion of task-graph nodes: validate each node, call macros, produce :class:`NodeIR`.
+
+Macro calls are expanded in place: the call becomes a sequence named after the macro and its
+arguments (``valley_fold[C→A]``), whose primitives are named ``valley_fold[C→A] / turning_up``.
+Recursion is an error that shows the cycle.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from paperhand.tasks.catalog import Catalog
+from paperhand.tasks.conditions import ConditionParser
+from paperhand.tasks.diagnostics import Diagnostic, Mark, did_you_mean
+from paperhand.tasks.graph import ConditionIR, NodeIR
+from paperhand.tasks.schema import (
+    NODE_FORMS,
+    DoNode,
+    MacroModel,
+    ParallelNode,
+    SelectorNode,
+)
+from paperhand.tasks.substitute import Bound, substitute
+from paperhand.tasks.typed_values import type_error
+from paperhand.tasks.validation import validate
+
+Report = Callable[[Diagnostic], None]
+_FORM_LIST = ", ".join(NODE_FORMS)
+
+
+@dataclass(frozen=True)
+class Macro:
+    name: str
+    model: MacroModel
+    raw: Any
+    mark: Mark
+
+
+@dataclass(frozen=True)
+class Scope:
+    stack: tuple[str, ...] = ()
+    prefix: str = ""
+
+    def named(self, name: str) -> str:
+        return f"{self.prefix} / {name}" if self.prefix else name
+
+
+class NodeExpander:
+    def __init__(
+        self, catalog: Catalog, robot: str, macros: dict[str, Macro], points: dict[str, Any],
+        context: dict[str, Any], report: Report,
+    ):
+        self.catalog = catalog
+        self.robot = robot
+        self.macros = macros
+        self.points = points
+        self.context = context
+        self.report = report
+        self.conditions = ConditionParser(catalog, robot, context, report)
+
+    def nodes(self, raw: Any, mark: Mark, scope: Scope, *, single_ok: bool = False) -> list[NodeIR]:
+        if single_ok and isinstance(raw, dict):
+            raw_items, marks = [raw], [getattr(raw, "mark", mark)]
+        elif isinstance(raw, list):
+            raw_items, marks = list(raw), list(getattr(raw, "item_marks", [mark] * len(raw)))
+        else:
+            self.report(Diagnostic(mark, "expected a list of nodes", found=repr(raw),
+                                   hint="write each node as a `- do: ...` item"))
+            return []
+        out = [self.node(item, marks[i], scope) for i, item in enumerate(raw_items)]
+        return [n for n in out if n is not None]
+
+    def node(self, raw: Any, mark: Mark, scope: Scope) -> NodeIR | None:
+        if not isinstance(raw, dict):
+            hint = f"write `- do: {raw}`" if isinstance(raw, str) else ""
+            self.report(Diagnostic(mark, "expected a node", expected=f"a mapping with one of: "
+                                   f"{_FORM_LIST}", found=repr(raw), hint=hint))
+            return None
+        mark = raw.mark
+        form = next((k for k in NODE_FORMS if k in raw), None)
+        if form is None:
+            keys = [str(k) for k in raw]
+            self.report(Diagnostic(
+                mark, f"cannot tell what kind of node this is (keys: {', '.join(keys)})",
+                expected=f"one of the keys: {_FORM_LIST}",
+                hint=did_you_mean(keys[0], NODE_FORMS) if keys else "",
+            ))
+            return None
+        model = validate(NODE_FORMS[form], raw, f"'{form}' node", self.report, mark=mark)
+        if model is None:
+            return None
+        value_mark = raw.value_marks.get(form, mark)
+        built = self._build(form, model, raw, value_mark, scope)
+        if built is None:
+            return None
+        return self._decorate(built, model, raw, scope)
+
+    def _build(self, form: str, model: Any, raw: Any, mark: Mark, scope: Scope) -> NodeIR | None:
+        if form == "do":
+            return self._do(model, raw, scope)
+        if form == "check":
+            cond = self.conditions.parse(raw["check"], mark)
+            return NodeIR("check", cond.name, raw.mark, condition=cond) if cond else None
+        if form == "guard":
+            cond = self.conditions.parse(raw["guard"], mark)
+            body = self.nodes(raw["steps"], raw.value_marks.get("steps", raw.mark), scope)
+            if cond is None or not body:
+                return None
+            return NodeIR("guard", f"while {cond.name}", raw.mark, body, condition=cond)
+        if form == "repeat":
+            body = self.nodes(raw["repeat"], mark, scope)
+            cond = None
+            if model.until is not None:
+                cond = self.conditions.parse(raw["until"], raw.value_marks.get("until", raw.mark))
+                if cond is None:
+                    return None
+            label = f"until {cond.name}" if cond else f"×{model.count}"
+            return NodeIR("repeat", f"repeat {label}", raw.mark, body, condition=cond,
+                          count=model.count, max_iterations=model.max_iterations)
+        children = self.nodes(raw[form], mark, scope)
+        if form == "parallel":
+            assert isinstance(model, ParallelNode)
+            return NodeIR("parallel", f"parallel ({model.policy})", raw.mark, children,
+                          policy=model.policy)
+        kind = "selector" if isinstance(model, SelectorNode) else "sequence"
+        return NodeIR(kind, "fallback" if kind == "selector" else "sequence", raw.mark, children)
+
+    def _do(self, model: DoNode, raw: Any, scope: Scope) -> NodeIR | None:
+        name = model.do
+        name_mark = raw.value_marks.get("do", raw.mark)
+        args = raw.get("with", {})
+        args_mark = raw.value_marks.get("with", raw.mark)
+        if name in self.macros:
+            return self._call(self.macros[name], args, args_mark, name_mark, scope)
+        spec = self.catalog.nodes.get(name)
+        if spec is None:
+            choices = [*self.macros, *(n for n, s in self.catalog.nodes.items()
+                                        if s.kind == "primitive")]
+            self.report(Diagnostic(name_mark, f"unknown primitive or macro '{name}'",
+                                   expected="a primitive (`paperhand primitives`) or a macro",
+                                   hint=did_you_mean(name, choices)))
+            return None
+        if spec.kind == "condition":
+            self.report(Diagnostic(name_mark, f"'{name}' is a condition, not a primitive",
+                                   hint=f"check it with `- check: {name}` or use it in expect:"))
+            return None
+        if spec.robots and self.robot not in spec.robots:
+            self.report(Diagnostic(
+                name_mark, f"primitive '{name}' runs on {', '.join(spec.robots)}, "
+                f"not on this task's robot '{self.robot}'",
+                hint="change `robot:` or use a primitive of this robot"))
+            return None
+        params = validate(spec.params, args, f"parameters of '{name}'", self.report,
+                          self.context, mark=args_mark)
+        if params is None:
+            return None
+        return NodeIR("step", scope.named(spec.display_name(params)), raw.mark, spec=spec,
+                      params=params)
+
+    def _call(
+        self, macro: Macro, args: Any, args_mark: Mark, name_mark: Mark, scope: Scope
+    ) -> NodeIR | None:
+        if macro.name in scope.stack:
+            cycle = " → ".join([*scope.stack[scope.stack.index(macro.name):], macro.name])
+            self.report(Diagnostic(name_mark, f"macro recursion: {cycle}",
+                                   hint="a macro may not call itself, directly or through others"))
+            return None
+        bindings = self._bind(macro, args, args_mark)
+        if bindings is None:
+            return None
+        body, _ = substitute(macro.raw["steps"], bindings,
+                             macro.raw.value_marks.get("steps", macro.mark), self.report)
+        points = [str(b.value) for n, b in bindings.items()
+                  if macro.model.params[n].type == "point"]
+        label = "→".join(points) if points else ",".join(
+            str(bindings[n].value) for n in list(macro.model.params)[:2])
+        title = f"{macro.name}[{label}]" if label else macro.name
+        children = self.nodes(body, macro.mark, Scope((*scope.stack, macro.name), title))
+        if not children:
+            return None
+        return NodeIR("sequence", scope.named(title) if scope.prefix else title, name_mark, children)
+
+    def _bind(self, macro: Macro, args: Any, mark: Mark) -> dict[str, Bound] | None:
+        ok = True
+        declared = macro.model.params
+        marks = getattr(args, "value_marks", {})
+        key_marks = getattr(args, "key_marks", {})
+        for key in args:
+            if key not in declared:
+                ok = False
+                self.report(Diagnostic(
+                    key_marks.get(key, mark), f"macro '{macro.name}' has no parameter '{key}'",
+                    expected=f"one of: {', '.join(declared)}" if declared else "no parameters",
+                    hint=did_you_mean(key, declared)))
+        bindings: dict[str, Bound] = {}
+        for name, decl in declared.items():
+            if name in args:
+                value, where = args[name], marks.get(name, mark)
+            elif decl.default is not None:
+                value, where = decl.default, macro.mark
+            else:
+                ok = False
+                self.report(Diagnostic(mark, f"macro '{macro.name}' needs parameter '{name}'",
+                                       expected=f"{name}: a {decl.type}" +
+                                       (f" ({decl.doc})" if decl.doc else ""),
+                                       hint=f"add `{name}: ...` under `with:`"))
+                continue
+            problem = type_error(decl.type, value, self.points, self.catalog.colours)
+            if problem:
+                ok = False
+                self.report(Diagnostic(where, f"argument '{name}' of macro '{macro.name}': "
+                                       f"{problem}"))
+                continue
+            bindings[name] = Bound(value, where)
+        return bindings if ok else None
+
+    def _decorate(self, node: NodeIR, model: Any, raw: Any, scope: Scope) -> NodeIR:
+        if model.name:
+            node.name = model.name
+        if model.expect is not None:
+            where = raw.value_marks.get("expect", raw.mark)
+            expect = raw["expect"]
+            items = expect if isinstance(expect, list) else [expect]
+            marks = getattr(expect, "item_marks", [where] * len(items))
+            node.expect = [c for i, item in enumerate(items)
+                           if (c := self.conditions.parse(item, marks[i])) is not None]
+        node.retry = model.retry
+        node.timeout_s = model.timeout_s
+        if raw.get("fallback") is not None and not isinstance(model, SelectorNode):
+            node.fallback = self.nodes(raw["fallback"], raw.value_marks.get("fallback", raw.mark),
+                                       scope, single_ok=True)
+        return node
+
+    def conditions_list(self, raw: Any, mark: Mark) -> list[ConditionIR]:
+        if not isinstance(raw, list):
+            self.report(Diagnostic(mark, "expected a list of conditions", found=repr(raw)))
+            return []
+        marks = getattr(raw, "item_marks", [mark] * len(raw))
+        return [c for i, item in enumerate(raw) if (c := self.conditions.parse(item, marks[i]))]
