@@ -13,7 +13,8 @@ from paperhand.behaviours.registry import NodeSpec, specs
 def _unit(name: str, extra: Any) -> str:
     if isinstance(extra, dict) and "unit" in extra:
         return str(extra["unit"])
-    for suffix, unit in (("_mm", "mm"), ("_s", "s"), ("_n", "N"), ("_rad", "rad"),
+    for suffix, unit in (("_mm_s", "mm/s"), ("_rad_s", "rad/s"), ("_m_s", "m/s"),
+                         ("_mm", "mm"), ("_s", "s"), ("_n", "N"), ("_rad", "rad"),
                          ("_hz", "Hz"), ("_deg", "deg"), ("_m", "m")):
         if name.endswith(suffix):
             return unit

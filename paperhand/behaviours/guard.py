@@ -17,6 +17,8 @@ from py_trees.common import Status
 
 
 class Guard(py_trees.composites.Composite):
+    explains_failure = True
+
     def __init__(
         self, name: str, condition: py_trees.behaviour.Behaviour, body: py_trees.behaviour.Behaviour
     ):

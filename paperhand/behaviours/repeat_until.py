@@ -20,6 +20,8 @@ from py_trees.common import Status
 
 
 class RepeatUntil(py_trees.composites.Composite):
+    explains_failure = True
+
     def __init__(
         self,
         name: str,

@@ -86,7 +86,7 @@ def _load(path: str, catalog: Catalog, overrides: dict[str, str], report: _Colle
                           hint=did_you_mean(robot, catalog.robots)))
     sheet = _sheet(doc, catalog, report)
     context = {"points": set(sheet.points) if sheet else None, "colours": catalog.colours or None}
-    world_params = _world(doc, catalog, robot, context, report) if model else None
+    world_params = _world(doc, catalog, robot, context, report)
     macros: dict[str, Macro] = {}
     collect_macros(doc, path, macros, report)
     collect_includes(doc, path, macros, report, [os.path.abspath(path)])
@@ -178,7 +178,6 @@ def _sheet(doc: YMap, catalog: Catalog, report: _Collector) -> SheetSpec | None:
                               hint=did_you_mean(name, definitions)))
         if catalog.colours and colour not in catalog.colours:
             report(Diagnostic(mark, f"unknown marker colour '{colour}'",
-                              expected=f"one of: {', '.join(sorted(catalog.colours))}",
                               hint=did_you_mean(str(colour), catalog.colours)))
     return SheetSpec(size_mm=sheet.size_mm, points=points, markers=dict(markers),
                      thickness_mm=sheet.thickness_mm, mass_g=sheet.mass_g)
@@ -186,7 +185,9 @@ def _sheet(doc: YMap, catalog: Catalog, report: _Collector) -> SheetSpec | None:
 
 def _world(doc: YMap, catalog: Catalog, robot: str, context: dict[str, Any],
            report: _Collector) -> Any:
-    raw = doc["world"]
+    raw = doc.get("world")
+    if not isinstance(raw, dict):
+        return None
     name = raw.get("name")
     mark = raw.value_marks.get("name", raw.mark)
     info = catalog.worlds.get(name)

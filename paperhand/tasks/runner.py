@@ -55,14 +55,20 @@ class _Durations:
 
 
 def _failure_reason(tree: py_trees.trees.BehaviourTree) -> str:
-    """The deepest failed node and what it said."""
-    failed = None
-    for node in tree.root.iterate():
-        if node.status == Status.FAILURE and (node.feedback_message or failed is None):
-            failed = node
-    if failed is None:
-        return "the tree failed"
-    return f"{failed.name}: {failed.feedback_message or 'failed'}"
+    """Follow the failed children down from the root; report the deepest one that says why.
+
+    Composites that word their own failure (``explains_failure``) end the descent.
+    """
+    node = tree.root
+    reason = f"{node.name}: {node.feedback_message or 'failed'}"
+    while node.children and not getattr(node, "explains_failure", False):
+        failed = [c for c in node.children if c.status == Status.FAILURE]
+        if not failed:
+            break
+        node = failed[-1]
+        if node.feedback_message:
+            reason = f"{node.name}: {node.feedback_message}"
+    return reason
 
 
 def run_tree(

@@ -61,8 +61,8 @@ class TaskModel(Params):
     description: str = ""
     robot: str
     world: WorldRef
-    sheet: SheetModel | None = None
-    stack: StackModel | None = None
+    sheet: dict[str, Any] | None = Field(default=None, description="the sheet (see SheetModel)")
+    stack: dict[str, Any] | None = Field(default=None, description="the stack (see StackModel)")
     params: dict[str, ParamDecl] = Field(default_factory=dict)
     include: list[str] = Field(default_factory=list)
     macros: dict[str, Any] = Field(default_factory=dict)

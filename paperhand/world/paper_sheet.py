@@ -1,0 +1,121 @@
+"""A sheet of printer paper as a MuJoCo flex shell, with its coloured corner markers.
+
+The mesh is a 'union jack' triangulation: cell (i, j) is split along the diagonal whose
+direction alternates with i + j, so both diagonals and both midlines of the square lie on mesh
+edges, where creases can form. Marker squares are painted into the sheet's texture, so the
+camera sees them on both faces wherever the paper is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from paperhand.perception.colours import RGB
+from paperhand.sheet import SheetSpec
+
+SHEET_NAME = "paper"
+TEXTURE_PX_PER_MM = 2
+
+
+@dataclass(frozen=True)
+class PaperMaterial:
+    """Printer paper: about 80 g/m², E ≈ 4 GPa, 0.1 mm, Poisson 0.3."""
+
+    grammage_g_m2: float = 80.0
+    young_pa: float = 4.0e9
+    poisson: float = 0.3
+    thickness_m: float = 1.0e-4
+    damping: float = 2.0e-5
+    radius_m: float = 2.0e-4
+    friction: float = 0.5
+
+
+def union_jack(cells: int, size_m: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (N×3, sheet frame, metres) and triangles (M×3) of the mesh."""
+    w, h = size_m
+    xs = np.linspace(0.0, w, cells + 1)
+    ys = np.linspace(0.0, h, cells + 1)
+    points = np.array([(x, y, 0.0) for y in ys for x in xs])
+
+    def index(i: int, j: int) -> int:
+        return j * (cells + 1) + i
+
+    triangles = []
+    for j in range(cells):
+        for i in range(cells):
+            a, b, c, d = index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)
+            if (i + j) % 2 == 0:
+                triangles += [(a, b, c), (a, c, d)]
+            else:
+                triangles += [(a, b, d), (b, c, d)]
+    return points, np.array(triangles)
+
+
+def marker_squares(sheet: SheetSpec, side_mm: float = 20.0) -> dict[str, tuple[float, ...]]:
+    """Point name -> (x0, y0, x1, y1) mm of its marker square, inside the sheet."""
+    w, h = sheet.size_mm
+    squares = {}
+    for point in sheet.markers:
+        x, y = sheet.points[point]
+        x0 = min(max(x - side_mm / 2, 0.0), w - side_mm)
+        y0 = min(max(y - side_mm / 2, 0.0), h - side_mm)
+        squares[point] = (x0, y0, x0 + side_mm, y0 + side_mm)
+    return squares
+
+
+def texture_image(sheet: SheetSpec) -> np.ndarray:
+    """White paper with the marker squares; row 0 is the sheet's y = 0 edge."""
+    w, h = (int(round(s * TEXTURE_PX_PER_MM)) for s in sheet.size_mm)
+    image = np.full((h, w, 3), 235, dtype=np.uint8)
+    for point, (x0, y0, x1, y1) in marker_squares(sheet).items():
+        colour = np.array(RGB[sheet.markers[point]]) * 255
+        rows = slice(int(y0 * TEXTURE_PX_PER_MM), int(y1 * TEXTURE_PX_PER_MM))
+        cols = slice(int(x0 * TEXTURE_PX_PER_MM), int(x1 * TEXTURE_PX_PER_MM))
+        image[rows, cols] = colour.astype(np.uint8)
+    return image
+
+
+def sheet_assets(sheet: SheetSpec) -> str:
+    """MJCF assets: a texture of the right size, painted by :func:`paint_markers` after compile."""
+    h, w = texture_image(sheet).shape[:2]
+    return (
+        f'<texture name="paper_tex" type="2d" builtin="flat" width="{w}" height="{h}" '
+        'rgb1="1 1 1"/><material name="paper_mat" texture="paper_tex"/>'
+    )
+
+
+def sheet_body(
+    sheet: SheetSpec,
+    origin: np.ndarray,
+    yaw_rad: float,
+    cells: int = 16,
+    material: PaperMaterial = PaperMaterial(),
+) -> str:
+    """MJCF of the flex: the sheet's A corner at ``origin`` (m), rotated by ``yaw_rad``."""
+    size_m = (sheet.size_mm[0] / 1000.0, sheet.size_mm[1] / 1000.0)
+    points, triangles = union_jack(cells, size_m)
+    uv = np.column_stack([points[:, 0] / size_m[0], points[:, 1] / size_m[1]])
+    mass_kg = material.grammage_g_m2 * size_m[0] * size_m[1] / 1000.0
+    xml_points = " ".join(f"{x:.6f} {y:.6f} {z:.6f}" for x, y, z in points)
+    return f"""
+      <flexcomp name="{SHEET_NAME}" type="direct" dim="2" radius="{material.radius_m}"
+        mass="{mass_kg:.6f}" pos="{origin[0]:.6f} {origin[1]:.6f} {origin[2]:.6f}"
+        quat="{np.cos(yaw_rad / 2):.8f} 0 0 {np.sin(yaw_rad / 2):.8f}" material="paper_mat"
+        point="{xml_points}" element="{" ".join(map(str, triangles.ravel()))}"
+        texcoord="{" ".join(f"{u:.6f}" for u in uv.ravel())}">
+        <elasticity young="{material.young_pa}" poisson="{material.poisson}"
+          thickness="{material.thickness_m}" elastic2d="both" damping="{material.damping}"/>
+        <contact solimp="0.9999 0.99999 0.001" friction="{material.friction}" condim="3"
+          selfcollide="auto"/>
+      </flexcomp>"""
+
+
+def paint_markers(model: mujoco.MjModel, sheet: SheetSpec) -> None:
+    """Write the marker texture into the compiled model (rendering data only)."""
+    tex = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXTURE, "paper_tex")
+    image = texture_image(sheet)
+    start = model.tex_adr[tex]
+    model.tex_data[start : start + image.size] = image.ravel()
