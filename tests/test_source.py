@@ -179,6 +179,13 @@ class TestFiles:
             load_file(path)
         assert caught.value.diagnostics[0].mark == Mark(str(path), 1, 3)
 
+    def test_not_utf8_after_crlf_lines(self, tmp_path: Path) -> None:
+        path = tmp_path / "t.yaml"
+        path.write_bytes(b"a: 1\r\nb: 2\r\nc: \xc3\x28\r\n")
+        with pytest.raises(TaskFileError) as caught:
+            load_file(path)
+        assert caught.value.diagnostics[0].mark == Mark(str(path), 3, 4)
+
     def test_missing_file(self, tmp_path: Path) -> None:
         path = tmp_path / "absent.yaml"
         with pytest.raises(TaskFileError) as caught:
@@ -238,6 +245,12 @@ class TestSyntax:
     def test_control_character(self) -> None:
         problem = error("a: 1\nb: x\x07y\n")
         assert problem.mark == at(2, 5) and "U+0007" in problem.message
+
+    @pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+    def test_control_character_line_counts_like_the_parser(self, newline: str) -> None:
+        text = newline.join(["a: 1", "b: 2", "c: \x00"])
+        assert error(text).mark == at(3, 4)
+        assert load_text(text.replace("\x00", "[x]"), F)["c"].mark == at(3, 4)
 
     def test_syntax_error_keeps_earlier_problems(self) -> None:
         found = errors("a: !!str x\nb: [1\n")

@@ -5,6 +5,11 @@ is ever constructed from a tag, so loading cannot execute code. Mappings and seq
 as :class:`YMap` / :class:`YSeq`, which remember where they and their parts are in the text.
 Scalars follow YAML 1.2's core schema: only ``true``/``false`` are booleans, so ``yes``/``no``/
 ``on``/``off`` stay text. Every problem becomes a :class:`Diagnostic` in a :class:`TaskFileError`.
+
+Refused: text that is not UTF-8 or holds control characters, files with no content, syntax
+errors, a second document, any tag, non-text keys, merge keys (``<<``), duplicate keys (all of
+them are reported), undefined, redefined or recursive anchors, and documents past the limits
+below (counted after alias expansion, so an alias bomb stops after at most MAX_NODES copies).
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ from paperhand.tasks.diagnostics import Diagnostic, Mark, TaskFileError
 
 MAX_DEPTH = 200
 MAX_NODES = 100_000
-MAX_BYTES = 2 * 1024 * 1024
+MAX_BYTES = 1024 * 1024
 MAX_NUMBER_DIGITS = 1000
 UNKNOWN_MARK = Mark("<unknown>", 1, 1)
 
@@ -142,9 +147,7 @@ def _decode(data: bytes, filename: str) -> str:
     except UnicodeDecodeError as error:
         data = data.removeprefix(codecs.BOM_UTF8)
         start = error.start
-        line_start = data.rfind(b"\n", 0, start) + 1
-        line = data.count(b"\n", 0, start) + 1
-        col = len(data[line_start:start].decode("utf-8")) + 1
+        line, col = _line_col(data[:start].decode("utf-8"))
         raise TaskFileError(
             [
                 Diagnostic(
@@ -495,9 +498,7 @@ class _Builder:
         )
 
     def reader_error(self, error: yaml.reader.ReaderError) -> Diagnostic:
-        position = max(0, min(error.position, len(self.text)))
-        line = self.text.count("\n", 0, position) + 1
-        col = position - (self.text.rfind("\n", 0, position) + 1) + 1
+        line, col = _line_col(self.text[: max(0, error.position)])
         character = error.character
         code = ord(character) if isinstance(character, str) else int(character)
         return Diagnostic(
@@ -507,6 +508,16 @@ class _Builder:
             found=f"U+{code:04X}",
             hint='remove it; write control characters in double quotes as escapes, e.g. "\\t"',
         )
+
+
+_LINE_BREAK = re.compile(r"\r\n|[\r\n\x85\u2028\u2029]")
+
+
+def _line_col(before: str) -> tuple[int, int]:
+    """1-based line and column just after ``before``, counting line breaks as PyYAML does."""
+    breaks = list(_LINE_BREAK.finditer(before))
+    line_start = breaks[-1].end() if breaks else 0
+    return len(breaks) + 1, len(before) - line_start + 1
 
 
 def _copy(value: Any) -> Any:
