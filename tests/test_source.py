@@ -223,7 +223,7 @@ class TestSyntax:
         ("text", "mark", "words"),
         [
             ("a: b: c\n", (1, 5), "mapping values are not allowed"),
-            ("a:\n\tb: 1\n", (2, 1), "'\\t'"),
+            ("a:\n\tb: 1\n", (2, 1), "a tab where YAML expects indentation"),
             ("a: [1, 2\nb: 3\n", (2, 2), "expected ',' or ']'"),
             ("a: 'open\n", (2, 1), "unexpected end of stream"),
             ("a:\n  - 1\n  b: 2\n", (3, 3), "end of the indented block"),
@@ -241,6 +241,9 @@ class TestSyntax:
     def test_context_is_named(self) -> None:
         problem = error("a: [1, 2\n")
         assert problem.found == "while parsing a flow sequence that starts at line 1, col 4"
+
+    def test_context_without_a_position_is_left_out(self) -> None:
+        assert error("key: @at\n").found == ""
 
     def test_control_character(self) -> None:
         problem = error("a: 1\nb: x\x07y\n")

@@ -485,11 +485,9 @@ class _Builder:
         mark = self.mark(yaml_mark) if yaml_mark is not None else Mark(self.filename, 1, 1)
         problem = error.problem or error.context or "cannot parse"
         context = ""
-        if error.context:
-            context = error.context
-            if error.context_mark is not None and error.problem_mark is not None:
-                where = self.mark(error.context_mark)
-                context += f" that starts at line {where.line}, col {where.col}"
+        if error.context and error.context_mark is not None and error.problem_mark is not None:
+            where = self.mark(error.context_mark)
+            context = f"{error.context} that starts at line {where.line}, col {where.col}"
         return Diagnostic(
             mark,
             f"YAML syntax error: {_friendly(problem)}",
@@ -547,6 +545,7 @@ def _describe(value: Any) -> str:
 
 
 _TOKEN_NAMES = {
+    "found character '\\t' that cannot start any token": "a tab where YAML expects indentation",
     "'?'": "a key",
     "'-'": "a list item '-'",
     "'<block end>'": "the end of the indented block",
@@ -566,7 +565,7 @@ def _friendly(problem: str) -> str:
 
 _SYNTAX_HINTS = (
     ("mapping values are not allowed", "quote a value that contains ': ', or fix the indentation"),
-    ("'\\t'", "indent with spaces: YAML does not allow tabs for indentation"),
+    ("'\\t' that cannot start", "indent with spaces: YAML does not allow tabs for indentation"),
     ("could not find expected ':'", "each line of a mapping is 'key: value'"),
     ("expected <block end>", "the indentation does not line up with the lines above"),
     ("expected ',' or ']'", "close the list with ']' (or separate its items with ',')"),
