@@ -41,6 +41,6 @@ def write(tmp_path: Path) -> Callable[..., Path]:
 @pytest.fixture
 def load() -> Callable[[Path], TaskGraph]:
     def load_path(path: Path, overrides: dict[str, str] | None = None) -> TaskGraph:
-        return load_task(path, doubles.test_catalog(), overrides)
+        return load_task(path, doubles.double_catalog(), overrides)
 
     return load_path

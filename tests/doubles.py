@@ -162,7 +162,7 @@ class FakeWorldSpec:
     info: WorldInfo = field(default_factory=lambda: WorldInfo(ROBOT, TableParams, "test table"))
 
 
-def test_catalog(extra_nodes: Mapping[str, NodeSpec] | None = None) -> Catalog:
+def double_catalog(extra_nodes: Mapping[str, NodeSpec] | None = None) -> Catalog:
     from paperhand.behaviours.registry import specs
     from paperhand.catalog import default_catalog
 

@@ -25,7 +25,7 @@ def paperhand_cli(*args: str) -> subprocess.CompletedProcess[str]:
 
 @pytest.fixture
 def cli(monkeypatch):
-    monkeypatch.setattr(paperhand.session, "default_catalog", doubles.test_catalog)
+    monkeypatch.setattr(paperhand.session, "default_catalog", doubles.double_catalog)
     runner = CliRunner()
 
     def invoke(*args: str):

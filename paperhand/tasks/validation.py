@@ -8,7 +8,8 @@ from typing import Any, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from paperhand.tasks.diagnostics import Diagnostic, Mark, did_you_mean
-from paperhand.tasks.source import mark_of
+from paperhand.tasks.source import UNKNOWN_MARK
+from paperhand.tasks.source import mark_of as locate
 
 M = TypeVar("M", bound=BaseModel)
 Report = Callable[[Diagnostic], None]
@@ -47,9 +48,19 @@ def _path(loc: tuple[Any, ...]) -> str:
 
 
 def diagnostics_from(
-    error: ValidationError, model: type[BaseModel], data: Any, where: str
+    error: ValidationError, model: type[BaseModel], data: Any, where: str,
+    fallback: Mark | None = None,
 ) -> list[Diagnostic]:
-    """One diagnostic per pydantic error, located in ``data`` (a loaded YAML node)."""
+    """One diagnostic per pydantic error, located in ``data`` (a loaded YAML node).
+
+    Parts of ``data`` that carry no position (values built by the language itself, such as
+    the empty parameters of a bare condition name) are placed at ``fallback``.
+    """
+
+    def mark_of(node: Any, loc: tuple[Any, ...], key: bool = False) -> Mark:
+        found = locate(node, loc, key=key)
+        return fallback if fallback is not None and found == UNKNOWN_MARK else found
+
     found: list[Diagnostic] = []
     for item in error.errors(include_url=False):
         loc = tuple(item["loc"])
@@ -90,13 +101,13 @@ def validate(
     """``model`` validated from ``data``, or None after reporting every problem."""
     if not isinstance(data, dict):
         report(Diagnostic(
-            mark or mark_of(data, ()), f"{where} must be a mapping",
+            mark or locate(data, ()), f"{where} must be a mapping",
             expected="key: value pairs", found=_describe(data),
         ))
         return None
     try:
         return model.model_validate(data, context=context)
     except ValidationError as error:
-        for diagnostic in diagnostics_from(error, model, data, where):
+        for diagnostic in diagnostics_from(error, model, data, where, mark):
             report(diagnostic)
         return None
