@@ -258,3 +258,15 @@ def test_point_definitions_cycles_and_off_sheet(write, load):
     found = errors_of(load, write(text, header=False))
     assert any("points defined in a cycle: P → Q → P" in e for e in found)
     assert any(":9:5: error: point 'F' at (120, 0) mm is off the sheet" in e for e in found)
+
+
+def test_macro_may_not_shadow_a_primitive(write, load):
+    path = write("""\
+        macros:
+          t_work:
+            steps: [{do: t_flag}]
+        steps: [{do: t_work}]
+        """)
+    found = errors_of(load, path)
+    assert any(f"{path}:10:3: error: macro 't_work' has the name of a registered primitive" in e
+               for e in found)

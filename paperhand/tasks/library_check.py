@@ -10,6 +10,7 @@ from paperhand.tasks.diagnostics import Diagnostic, Mark, TaskFileError
 from paperhand.tasks.load import (
     LIBRARY_DIR,
     LIBRARY_PREFIX,
+    check_shadowing,
     collect_includes,
     collect_macros,
     load_task,
@@ -37,6 +38,7 @@ def validate_file(path: Path, catalog: Catalog | None = None) -> str:
         macros: dict = {}
         collect_macros(doc, str(path), macros, problems.append)
         collect_includes(doc, str(path), macros, problems.append, [str(path.resolve())])
+        check_shadowing(macros, catalog, problems.append)
         if problems:
             raise TaskFileError(problems)
         return "library"

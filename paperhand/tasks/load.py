@@ -90,6 +90,7 @@ def _load(path: str, catalog: Catalog, overrides: dict[str, str], report: _Colle
     macros: dict[str, Macro] = {}
     collect_macros(doc, path, macros, report)
     collect_includes(doc, path, macros, report, [os.path.abspath(path)])
+    check_shadowing(macros, catalog, report)
     expander = NodeExpander(catalog, robot, macros, context["points"] or {}, context, report)
     steps = expander.nodes(doc.get("steps", []), doc.value_marks.get("steps", top), Scope())
     success = expander.conditions_list(doc.get("success", []), doc.value_marks.get("success", top))
@@ -217,6 +218,15 @@ def collect_macros(doc: YMap, path: str, macros: dict[str, Macro], report: _Coll
                          mark=raw.value_marks.get(name, mark))
         if model is not None:
             macros[name] = Macro(name, model, body, mark)
+
+
+def check_shadowing(macros: dict[str, Macro], catalog: Catalog, report: _Collector) -> None:
+    """A macro may not take the name of a primitive or condition: a call would be ambiguous."""
+    for name, macro in macros.items():
+        if name in catalog.nodes:
+            report(Diagnostic(macro.mark, f"macro '{name}' has the name of a registered "
+                              f"{catalog.nodes[name].kind}", hint=f"rename the macro, e.g. "
+                              f"'{name}_steps'"))
 
 
 def _resolve_include(entry: str, including: str) -> Path:
