@@ -9,14 +9,48 @@ import py_trees
 
 FORMATS = ("unicode", "ascii", "dot", "svg", "png", "btcpp-xml")
 
+_UNICODE = {"sequence": "{-}", "selector": "{o}", "parallel": "/_/", "decorator": "-^-",
+            "repeat": "{⟳}", "guard": "{⊢}", "not": "¬", "all": "∧", "any": "∨", "leaf": "-->",
+            "condition": "-?-"}
+_ASCII = {**_UNICODE, "repeat": "{R}", "guard": "{G}", "not": "!", "all": "&", "any": "|"}
+
+
+def _kind(node: py_trees.behaviour.Behaviour) -> str:
+    from paperhand.behaviours.base import Condition
+    from paperhand.behaviours.guard import Guard
+    from paperhand.behaviours.logic import All, Any, Not
+    from paperhand.behaviours.repeat_until import RepeatUntil
+
+    for cls, kind in ((Condition, "condition"), (RepeatUntil, "repeat"), (Guard, "guard"), (Not, "not"), (All, "all"),
+                      (Any, "any"), (py_trees.composites.Sequence, "sequence"),
+                      (py_trees.composites.Selector, "selector"),
+                      (py_trees.composites.Parallel, "parallel"),
+                      (py_trees.decorators.Decorator, "decorator")):
+        if isinstance(node, cls):
+            return kind
+    return "leaf"
+
+
+def text_tree(root: py_trees.behaviour.Behaviour, symbols: dict[str, str]) -> str:
+    """py_trees' text view, with symbols for paperhand's own composites too."""
+    lines: list[str] = []
+
+    def visit(node: py_trees.behaviour.Behaviour, depth: int) -> None:
+        lines.append(f"{'    ' * depth}{symbols[_kind(node)]} {node.name}")
+        for child in node.children:
+            visit(child, depth + 1)
+
+    visit(root, 0)
+    return "\n".join(lines)
+
 
 def render_tree(tree: py_trees.trees.BehaviourTree, format: str) -> str | bytes:
     """The tree in ``format``; raises ValueError with a fix for unknown or unavailable formats."""
     root = tree.root
     if format == "unicode":
-        return py_trees.display.unicode_tree(root)
+        return text_tree(root, _UNICODE)
     if format == "ascii":
-        return py_trees.display.ascii_tree(root)
+        return text_tree(root, _ASCII)
     if format == "btcpp-xml":
         from paperhand.behaviours.registry import specs
         from paperhand.views.btcpp import to_btcpp_xml
