@@ -142,3 +142,12 @@ def test_package_sets_egl_without_a_display(tmp_path):
 
 def test_shipped_library_is_in_the_package():
     assert (Path(paperhand.session.__file__).parent / "tasks" / "library").is_dir()
+
+
+def test_svg_without_graphviz_says_what_to_install(cli, write, monkeypatch):
+    import shutil
+
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    result = cli("tree", str(write("steps: [{do: t_work}]\n")), "--format", "svg", "-o", "x.svg")
+    assert result.exit_code == 2
+    assert "needs Graphviz's `dot`" in result.output and "apt-get install graphviz" in result.output
