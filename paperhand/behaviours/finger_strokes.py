@@ -52,7 +52,7 @@ def start(
         approach = approach_s
     else:
         approach = 0.0
-    stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach)
+    stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach, lead_in=strokes != 0)
     context.memory[MEMORY_KEY][group] = stroke
     context.robot.set_joint_reference(group, stroke)
     return stroke

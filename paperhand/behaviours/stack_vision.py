@@ -19,7 +19,9 @@ class StackCamera(Params):
     """Which camera sees the stack and how it is calibrated (the rig's documented defaults)."""
 
     camera: str = "stack"
-    camera_distance_mm: float = Field(120.0, gt=0.0, description="camera to the sheets' face")
+    camera_distance_mm: float = Field(80.0, gt=0.0, description="camera to the sheets' face")
+    axis_x_mm: float = Field(45.0, description="where the optical axis meets x (rest rear edge 0)")
+    feed_to_image_left: bool = Field(True, description="sheets move toward the image's left")
     strip_width_mm: float = Field(1.5, gt=0.0, description="marker one sheet shows (stagger)")
     dark_level: int = Field(60, ge=1, le=254, description="grey level below which is marker")
 
@@ -35,7 +37,9 @@ def strips_past(context: RunContext, camera: StackCamera, x_mm: float) -> float:
             frame.intrinsics.fx,
             frame.intrinsics.cx,
             camera.camera_distance_mm,
+            camera.axis_x_mm,
             camera.strip_width_mm,
+            -1 if camera.feed_to_image_left else 1,
             camera.dark_level,
         )
         cached = (now, frame.rgb, calibration, {})

@@ -27,17 +27,32 @@ class MarkerCalibration:
     mm_per_px: float
     reference_column: float
     strip_width_mm: float
+    direction: int = 1
+    """+1 when x grows toward the image's right, −1 toward its left."""
     dark_level: int = 60
 
     def column(self, x_mm: float) -> int:
-        return round(self.reference_column + x_mm / self.mm_per_px)
+        return round(self.reference_column + self.direction * x_mm / self.mm_per_px)
+
+    def past(self, image: np.ndarray, x_mm: float) -> np.ndarray:
+        """The columns of ``image`` beyond ``x_mm`` in the feed direction."""
+        column = max(0, min(image.shape[1], self.column(x_mm)))
+        return image[:, column:] if self.direction > 0 else image[:, : column + 1]
 
 
 def calibration_from_pinhole(
-    fx: float, cx: float, distance_mm: float, strip_width_mm: float, dark_level: int = 60
+    fx: float,
+    cx: float,
+    distance_mm: float,
+    axis_x_mm: float,
+    strip_width_mm: float,
+    direction: int = 1,
+    dark_level: int = 60,
 ) -> MarkerCalibration:
-    """A camera ``distance_mm`` in front of the sheet plane, optical axis through x = 0."""
-    return MarkerCalibration(distance_mm / fx, cx, strip_width_mm, dark_level)
+    """A camera ``distance_mm`` in front of the sheet plane, optical axis through x = axis."""
+    mm_per_px = distance_mm / fx
+    reference = cx - direction * axis_x_mm / mm_per_px
+    return MarkerCalibration(mm_per_px, reference, strip_width_mm, direction, dark_level)
 
 
 def marker_mask(rgb: np.ndarray, dark_level: int) -> np.ndarray:
@@ -48,11 +63,11 @@ def marker_mask(rgb: np.ndarray, dark_level: int) -> np.ndarray:
 
 
 def marker_area_px(rgb: np.ndarray, calibration: MarkerCalibration, x_mm: float) -> int:
-    """Black pixels in the image past ``x_mm`` (columns at or beyond its column)."""
-    column = max(0, min(rgb.shape[1], calibration.column(x_mm)))
-    if column >= rgb.shape[1]:
+    """Black pixels in the image past ``x_mm`` (its column and beyond, in the feed direction)."""
+    region = calibration.past(rgb, x_mm)
+    if region.shape[1] == 0:
         return 0
-    return cv2.countNonZero(marker_mask(rgb[:, column:], calibration.dark_level))
+    return cv2.countNonZero(marker_mask(np.ascontiguousarray(region), calibration.dark_level))
 
 
 def strips_past(rgb: np.ndarray, calibration: MarkerCalibration, x_mm: float) -> float:

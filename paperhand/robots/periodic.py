@@ -51,23 +51,28 @@ def _smoothstep(u: float) -> float:
 
 
 class PeriodicStroke:
-    """``strokes`` periods of a sinusoid starting at ``start_s``, approached from ``origin``.
+    """``strokes`` periods of a sinusoid, approached from ``origin`` beginning at ``begin_s``.
 
-    ``strokes=None`` runs until :meth:`stop_at_next_boundary` is called.
+    With ``lead_in`` the approach ends half a period before the boundary, at the opposite side
+    of the path, and the finger reaches the boundary along its own path (a finger resting on
+    its boundary starts without approach). ``strokes=None`` runs until
+    :meth:`stop_at_next_boundary`.
     """
 
     def __init__(
         self,
         sinusoid: Sinusoid,
-        start_s: float,
+        begin_s: float,
         origin: np.ndarray,
         strokes: int | None = 1,
         approach_s: float = 0.0,
+        lead_in: bool = False,
     ) -> None:
         self.sinusoid = sinusoid
         self.approach_s = approach_s
-        self.start_s = start_s + approach_s
-        self._approach_from_s = start_s
+        self.lead_s = 0.5 * sinusoid.period_s if lead_in and approach_s > 0.0 else 0.0
+        self._approach_from_s = begin_s
+        self.start_s = begin_s + approach_s + self.lead_s
         self.origin = np.asarray(origin, dtype=float)
         self.strokes = strokes
 
@@ -78,11 +83,14 @@ class PeriodicStroke:
         return self.start_s + self.strokes * self.sinusoid.period_s
 
     def __call__(self, t: float) -> np.ndarray:
-        if t < self.start_s:
+        if t < self.start_s - self.lead_s:
             if self.approach_s <= 0.0:
                 return self.sinusoid.boundary_posture
+            target = self.sinusoid.at(-self.lead_s)
             u = _smoothstep((t - self._approach_from_s) / self.approach_s)
-            return self.origin + u * (self.sinusoid.boundary_posture - self.origin)
+            return self.origin + u * (target - self.origin)
+        if t < self.start_s:
+            return self.sinusoid.at(t - self.start_s)
         if t >= self.end_s:
             return self.sinusoid.boundary_posture
         return self.sinusoid.at(t - self.start_s)

@@ -22,7 +22,7 @@ class FeedParams(FeedStroke):
         "with the feed finger (its Table 1 path run backwards): a two-finger pinch-pull",
     )
     return_rest_rad: tuple[float, float] = Field(
-        (-0.45, 1.0), description="(MP, IP) where the return finger waits, clear of the sheets"
+        (-0.40, 1.40), description="(MP, IP) where the return finger waits, clear of the sheets"
     )
 
 

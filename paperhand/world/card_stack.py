@@ -1,0 +1,208 @@
+"""The ``card-stack`` world: business cards standing in a case, pinched by the Senoo hand.
+
+Friction between cards i and i+1 is μ_i = μ0 + δ_i, δ_i drawn per run (``uniform`` on
+[−spread, spread] or ``normal`` with σ = spread, clipped at ``friction_min``); each interface
+is its own MuJoCo ``<pair>``, so which cards a stroke drags is decided by contact friction.
+Ground truth (which cards left the stack, singly or together) is only in :meth:`metrics`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+import mujoco
+import numpy as np
+from pydantic import Field, model_validator
+
+from paperhand.params import Params
+from paperhand.robots import senoo_hand
+from paperhand.robots.pd import PDGains
+from paperhand.sheet import SheetSpec
+from paperhand.world.base import SimWorld, WorldSpec, register_world
+from paperhand.world.card_stack_scene import CameraRig, StackGeometry, scene_xml
+from paperhand.world.card_stack_truth import StackTruth
+from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
+
+FEED_CONTACT_D, FEED_CONTACT_N = 0.061671, -0.035583
+"""Centre of the feed fingertip at its Table 1 stroke boundary (the pressing extreme), in the
+stack's (d, n) coordinates, m."""
+LINE_YAW_RAD = math.radians(10.0)
+
+
+class CardStackParams(Params):
+    """World parameters; ``count`` and sizes come from the task's ``stack:``."""
+
+    friction_mu0: float = Field(0.35, gt=0.0, le=2.0, description="mean card–card friction")
+    friction_spread: float = Field(0.1, ge=0.0, le=1.0, description="δ range (uniform) or σ")
+    friction_distribution: Literal["uniform", "normal"] = "uniform"
+    friction_min: float = Field(0.05, gt=0.0, description="no interface below this")
+    case_friction: float = Field(0.8, gt=0.0, le=3.0, description="floor and walls vs card")
+    fingertip_friction: float = Field(1.5, gt=0.0, le=3.0, description="rubber vs card")
+    press_depth_mm: float = Field(2.5, ge=0.5, le=6.0, description="feed tip into the face")
+    contact_from_edge_mm: float = Field(
+        5.5, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
+    )
+    lean_deg: float = Field(10.0, ge=0.0, le=25.0)
+    stagger_mm: float = Field(1.5, gt=0.0, le=5.0, description="card i+1 behind card i")
+    floor_overhang_mm: float = Field(43.0, ge=10.0, le=200.0)
+    timestep_s: float = Field(0.0005, gt=0.0, le=0.002)
+    camera_width_px: int = Field(256, ge=32, le=1280)
+    camera_height_px: int = Field(40, ge=8, le=960)
+    camera_distance_mm: float = Field(80.0, gt=20.0)
+    camera_view_mm: float = Field(110.0, gt=10.0, description="width seen on the cards")
+    camera_axis_x_mm: float = Field(45.0, description="optical axis, past the rest rear edge")
+    camera_band_height_mm: float = Field(40.0, gt=5.0, description="band centre on the card")
+    image_noise_std: float = Field(0.0, ge=0.0, le=80.0, description="grey levels, Gaussian")
+    exposure: float = Field(1.0, gt=0.0, le=4.0, description="multiplies the image")
+
+    @model_validator(mode="after")
+    def _friction_positive(self) -> CardStackParams:
+        lowest = self.friction_mu0 - self.friction_spread
+        if self.friction_distribution == "uniform" and lowest <= 0:
+            raise ValueError("μ0 − spread must stay above 0 (a card–card friction ≤ 0)")
+        if self.case_friction <= self.friction_mu0 + self.friction_spread:
+            raise ValueError("case friction must exceed every card–card friction")
+        if self.fingertip_friction <= self.case_friction:
+            raise ValueError("fingertip (rubber) friction must exceed the case friction")
+        return self
+
+
+def draw_frictions(p: CardStackParams, count: int, rng: np.random.Generator) -> np.ndarray:
+    if p.friction_distribution == "uniform":
+        delta = rng.uniform(-p.friction_spread, p.friction_spread, count - 1)
+    else:
+        delta = rng.normal(0.0, p.friction_spread, count - 1)
+    high = p.case_friction * 0.95
+    return np.clip(p.friction_mu0 + delta, p.friction_min, high)
+
+
+GAINS = {
+    "feed_mp": PDGains(6.0, 0.06),
+    "feed_ip": PDGains(2.0, 0.02),
+    "return_mp": PDGains(6.0, 0.06),
+    "return_ip": PDGains(2.0, 0.02),
+    "feed_abduction": PDGains(20.0, 0.2),
+    "return_abduction": PDGains(20.0, 0.2),
+    "middle_mp": PDGains(5.0, 0.05),
+    "middle_ip": PDGains(2.0, 0.02),
+    "wrist_flexion": PDGains(200.0, 2.0),
+    "wrist_rotation": PDGains(200.0, 2.0),
+}
+
+
+def _image_effects(p: CardStackParams, seed: int):
+    if p.image_noise_std == 0.0 and p.exposure == 1.0:
+        return None
+    rng = np.random.default_rng(seed + 7919)
+
+    def post(rgb: np.ndarray, time_s: float) -> np.ndarray:
+        image = rgb.astype(np.float32) * p.exposure
+        if p.image_noise_std > 0.0:
+            image += rng.normal(0.0, p.image_noise_std, image.shape).astype(np.float32)
+        return np.clip(image, 0, 255).astype(np.uint8)
+
+    return post
+
+
+class CardStackWorld(SimWorld):
+    def __init__(self, params: CardStackParams, sheet: SheetSpec, seed: int) -> None:
+        rng = np.random.default_rng(seed)
+        count = sheet.count
+        if count < 1:
+            raise ValueError("a stack needs at least one card")
+        mass = (sheet.mass_g if sheet.mass_g is not None else 1.5) / 1000.0
+        length, height = (s / 1000.0 for s in sheet.size_mm)
+        tip_r = senoo_hand.FINGERTIP_RADIUS_M
+        face_n = FEED_CONTACT_N - tip_r + params.press_depth_mm / 1000.0
+        self.geometry = StackGeometry(
+            count=count,
+            length=length,
+            height=height,
+            thickness=sheet.thickness_mm / 1000.0,
+            mass=mass,
+            line_yaw=LINE_YAW_RAD,
+            face_n=face_n,
+            leading_d=FEED_CONTACT_D + params.contact_from_edge_mm / 1000.0,
+            finger_z=senoo_hand.HandMount().position[2],
+            lean=math.radians(params.lean_deg),
+            stagger=params.stagger_mm / 1000.0,
+            marker_width=params.stagger_mm / 1000.0,
+            floor_overhang=params.floor_overhang_mm / 1000.0,
+        )
+        self.frictions = draw_frictions(params, count, rng)
+        mm_per_px = params.camera_view_mm / params.camera_width_px
+        self.rig = CameraRig(
+            width=params.camera_width_px,
+            height_px=params.camera_height_px,
+            distance=params.camera_distance_mm / 1000.0,
+            axis_x=params.camera_axis_x_mm / 1000.0,
+            height=params.camera_band_height_mm / 1000.0,
+            mm_per_px=mm_per_px,
+        )
+        self.xml = scene_xml(
+            self.geometry,
+            senoo_hand.HandMount(),
+            self.frictions,
+            self.rig,
+            params.timestep_s,
+            params.case_friction,
+            params.fingertip_friction,
+        )
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        self.data = mujoco.MjData(self.model)
+        self._initial_posture()
+        mujoco.mj_forward(self.model, self.data)
+        self.truth = StackTruth(self.model, self.geometry, params.camera_axis_x_mm)
+        layout = HandArmLayout(
+            name="senoo-hand",
+            groups=senoo_hand.GROUPS,
+            gains=GAINS,
+            fingertips={
+                "feed": Fingertip("feed_tip", ("feed_rubber", "feed_link")),
+                "return": Fingertip("return_tip", ("return_rubber", "return_link")),
+            },
+            cameras={
+                "stack": CameraSpec(
+                    params.camera_width_px, params.camera_height_px, _image_effects(params, seed)
+                )
+            },
+        )
+        self._robot = MuJoCoHandArm(self.model, self.data, layout, self.truth.watch)
+
+    def _initial_posture(self) -> None:
+        """Straight-ish fingers clear of the stack; the behaviours bring them in."""
+        start = {"feed_mp": 0.165, "feed_ip": 1.4, "return_mp": -0.4, "return_ip": 1.4}
+        for joint, angle in start.items():
+            self.data.qpos[self.model.joint(joint).qposadr[0]] = angle
+
+    @property
+    def robot(self) -> MuJoCoHandArm:
+        return self._robot
+
+    def metrics(self) -> dict[str, Any]:
+        out = self.truth.metrics(self.data)
+        out["sim_time_s"] = float(self.data.time)
+        out["frictions"] = [round(float(m), 4) for m in self.frictions]
+        out["camera_frames"] = self._robot.frames_rendered
+        out["wall_physics_s"] = round(self._robot.wall_s["physics"], 3)
+        out["wall_rendering_s"] = round(self._robot.wall_s["rendering"], 3)
+        return out
+
+    def close(self) -> None:
+        self._robot.close()
+
+
+def build(params: CardStackParams, sheet: SheetSpec, seed: int) -> CardStackWorld:
+    return CardStackWorld(params, sheet, seed)
+
+
+register_world(
+    WorldSpec(
+        name="card-stack",
+        robot="senoo-hand",
+        params=CardStackParams,
+        summary="business cards leaning in a case, per-interface random friction (Senoo 2024)",
+        build=build,
+    )
+)
