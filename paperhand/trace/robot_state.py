@@ -32,12 +32,12 @@ class RobotStateReader:
 
     def read(self) -> dict[str, Any]:
         robot = self.robot
+        tips = self.fingertips
+        positions = [robot.fingertip_pose(tip).position for tip in tips]
+        forces = [robot.fingertip_force(tip) for tip in tips]
         return {
             "q": _rounded(robot.joint_positions(), POSITION_DECIMALS),
             "tau": _rounded(robot.joint_torques(), FORCE_DECIMALS),
-            "tip_p": [
-                _rounded(robot.fingertip_pose(tip).position, POSITION_DECIMALS)
-                for tip in self.fingertips
-            ],
-            "tip_f": [_rounded(robot.fingertip_force(tip), FORCE_DECIMALS) for tip in self.fingertips],
+            "tip_p": _rounded(np.reshape(positions, (len(tips), 3)), POSITION_DECIMALS),
+            "tip_f": _rounded(np.reshape(forces, (len(tips), 3)), FORCE_DECIMALS),
         }
