@@ -1,5 +1,6 @@
 """What ``--trace`` and ``--live`` cost, as a ratio against a plain run in the same session,
-and how big the trace of a run is.
+and how big the trace of a run is. Times are CPU seconds of the process, not wall time, so
+that other jobs on a shared machine do not blur the ratio.
 
 With ``--task NAME`` it runs a shipped task through ``paperhand.session.run`` (the real worlds).
 Without, it runs a stand-in: a two-finger MuJoCo hand (1 kHz steps, 100 Hz ticks, a 320x240
@@ -192,21 +193,22 @@ def _folder_bytes(folder: Path) -> tuple[int, int]:
 
 
 def stand_in_run(duration_s: float, observers: list) -> float:
+    """CPU seconds of this process for one run (robust to other jobs on the machine)."""
     robot = StandInHand()
     context = RunContext(robot=robot, sheet=SheetSpec.square())
-    start = time.perf_counter()
+    start = time.process_time()
     run_tree(stand_in_tree(duration_s), context, duration_s + 1.0, "stand-in", observers)
-    wall = time.perf_counter() - start
     for observer in observers:
         observer.finished({"status": "done"})
-    return wall
+    return time.process_time() - start
 
 
 def task_run(task: str, observers: list, folder: Path) -> float:
     from paperhand.session import run
 
-    result = run(task, 0, folder, observers=lambda _: observers)
-    return float(result["wall_time_s"])
+    start = time.process_time()
+    run(task, 0, folder, observers=lambda _: observers)
+    return time.process_time() - start
 
 
 def main() -> None:
@@ -238,7 +240,7 @@ def main() -> None:
     print(f"{args.task or f'stand-in, {args.duration:g} s of robot time'}: "
           f"{args.repeats} repeats, medians")
     for name, values in walls.items():
-        print(f"  {name:6s} {statistics.median(values):7.3f} s wall   "
+        print(f"  {name:6s} {statistics.median(values):7.3f} s CPU   "
               f"ratio {statistics.median(values) / plain:5.3f}   "
               f"(all: {', '.join(f'{v:.3f}' for v in values)})")
     jsonl, frames = sizes[-1]

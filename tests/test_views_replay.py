@@ -50,3 +50,18 @@ def test_a_killed_run_replays_up_to_its_last_tick(tmp_path):
     data = _page_data(write_report(tmp_path).read_text())
     assert len(data["times"]) == 11 and data["result"] is None
     assert max(tick for tick, _ in data["frames"]["top"]) <= 10
+
+
+def test_event_log_leaves_out_failures_that_only_steer_the_tree(tmp_path):
+    import py_trees
+
+    from tests._trace_double import CornerNear, CornerParams, Stroke, StrokeParams
+
+    steer = py_trees.composites.Selector("check or stroke", memory=True, children=[
+        CornerNear("near", CornerParams(within_mm=0.1)), Stroke("stroke", StrokeParams())])
+    tree = py_trees.trees.BehaviourTree(
+        py_trees.composites.Sequence("task", memory=True, children=[steer]))
+    run(tree, ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)])
+    data = _page_data(write_report(tmp_path).read_text())
+    assert [(e["node_id"], e["kind"]) for e in data["events"]] == [
+        ("0.0.1", "started"), ("0.0.1", "succeeded")]

@@ -17,11 +17,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from matplotlib.figure import Figure
 
 from paperhand.trace.reader import Trace, read_trace
 
-OVERLAP_SIGNALS = ("overlap_detected", "sheets_in_view")
+COUNT_SIGNALS = ("sheets_past", "sheets_in_view")
 CORNER_PREFIXES = ("corner_",)
 MAX_SIGNAL_PANELS = 12
 
@@ -36,17 +37,30 @@ def _signals(trace: Trace, prefixes: tuple[str, ...]) -> list[str]:
     return [name for name in trace.signal_names if name.startswith(prefixes)]
 
 
+def _overlap(trace: Trace) -> list[tuple[str, np.ndarray]]:
+    """Sheet counts and the overlap signal: 1 when two or more sheets are seen (Fig. 10)."""
+    counts = [name for name in COUNT_SIGNALS if name in trace.signal_changes]
+    series = [(name, trace.signal(name)) for name in counts]
+    if "overlap_detected" in trace.signal_changes:
+        series.append(("overlap_detected", trace.signal("overlap_detected")))
+    elif counts:
+        count = trace.signal(counts[0])
+        overlap = np.where(np.isnan(count), np.nan, (count >= 2).astype(float))
+        series.append((f"overlap ({counts[0]} ≥ 2)", overlap))
+    return series
+
+
 def _fingertip_y(trace: Trace) -> Figure | None:
     if not trace.fingertips:
         return None
-    overlap = [name for name in OVERLAP_SIGNALS if name in trace.signal_changes]
+    overlap = _overlap(trace)
     rows = 2 if overlap else 1
     figure, axes = _subplots(rows, 1, (8, 2.6 * rows + 0.6), sharex=True,
                              height_ratios=[1, 2][-rows:])
     if overlap:
         axis = axes[0, 0]
-        for name in overlap:
-            axis.step(trace.times, trace.signal(name), where="post", label=name)
+        for name, values in overlap:
+            axis.step(trace.times, values, where="post", label=name)
         axis.set_ylabel("sheets / overlap")
         axis.legend(loc="upper right", fontsize="small")
         axis.set_title("Overlap detection (Senoo Fig. 10)")

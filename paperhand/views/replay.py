@@ -13,6 +13,7 @@ import html
 import json
 import math
 import os
+from collections import Counter
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -59,8 +60,26 @@ def _frames(trace: Trace) -> dict[str, list[tuple[int, str]]]:
     return frames
 
 
+LOGIC_TYPES = ("All", "Any", "Not")
+
+
+def _is_control_flow(node: dict[str, Any], nodes: dict[str, dict[str, Any]],
+                     children: Counter[str]) -> bool:
+    """A failure that steers the tree rather than reporting a problem: a term inside
+    ``not/all/any``, a guard's condition, a repeat's ``until`` condition, a condition that a
+    fallback moves past."""
+    parent = nodes.get(node["parent"] or "")
+    if parent is None:
+        return False
+    index = int(node["id"].rsplit(".", 1)[1])
+    last = index == children[parent["id"]] - 1
+    return (parent["type"] in LOGIC_TYPES or (parent["type"] == "Guard" and index == 0)
+            or (parent["type"] == "RepeatUntil" and index == 1)
+            or (parent["type"] == "Selector" and node["kind"] == "condition" and not last))
+
+
 def _events(trace: Trace) -> list[dict[str, Any]]:
-    """Explicit events, plus every node's failure and every primitive's success."""
+    """Explicit events, plus failures that are not control flow, and primitives' successes."""
     rows = [
         {"tick": e.tick, "t": float(trace.times[e.tick]), "node": e.node, "node_id": e.node_id, "kind": e.kind,
          "message": e.message}
@@ -69,10 +88,12 @@ def _events(trace: Trace) -> list[dict[str, Any]]:
     told = {(row["node_id"], row["tick"]) for row in rows
             if row["kind"] in ("failed", "succeeded", "stopped")}
     names = {node["id"]: node for node in trace.nodes}
+    children = Counter(node["parent"] for node in trace.nodes)
     for node_id, changes in trace.status_changes.items():
         node = names[node_id]
         for tick, status in changes:
-            wanted = status == "FAILURE" or (status == "SUCCESS" and node["kind"] == "primitive")
+            wanted = (status == "FAILURE" and not _is_control_flow(node, names, children)) or (
+                status == "SUCCESS" and node["kind"] == "primitive")
             if wanted and (node_id, tick) not in told:
                 message = _value_before(trace.feedback_changes.get(node_id, []), tick)
                 rows.append({"tick": tick, "t": float(trace.times[tick]), "node": node["name"],
