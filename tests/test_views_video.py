@@ -21,10 +21,10 @@ def test_video_has_one_frame_per_period_of_robot_time(tmp_path):
             break
         frames.append(image)
     assert len(frames) == video.frames_written == int(robot.time_s * 25) + 1
-    assert frames[0].shape == (120, 160, 3)
+    assert frames[0].shape == (46 + 360, 480, 3)
     assert capture.get(cv2.CAP_PROP_FPS) == pytest.approx(25)
-    caption_band = frames[0][:20].mean()
-    assert caption_band < 40 and frames[0][:20].max() > 200
+    caption_band = frames[0][:46]
+    assert caption_band.mean() < 40 and caption_band.max() > 200
 
 
 def test_unknown_camera_is_refused(tmp_path):

@@ -15,18 +15,25 @@ import py_trees
 from paperhand.behaviours.context import RunContext
 from paperhand.views.active import active_primitives
 
+MIN_WIDTH = 480
+LINE_HEIGHT = 20
+
 
 def caption(rgb: np.ndarray, lines: list[str]) -> np.ndarray:
-    """The frame as BGR with text lines drawn on a dark band at the top."""
+    """The frame as BGR under a dark band holding the text lines.
+
+    Frames narrower than ``MIN_WIDTH`` are enlarged by a whole factor so the text fits.
+    """
     bgr = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR)
-    scale = max(0.35, bgr.shape[1] / 900)
-    step = int(22 * scale) + 4
-    cv2.rectangle(bgr, (0, 0), (bgr.shape[1], step * len(lines) + 4), (20, 20, 20), -1)
+    factor = max(1, math.ceil(MIN_WIDTH / bgr.shape[1]))
+    if factor > 1:
+        bgr = cv2.resize(bgr, None, fx=factor, fy=factor, interpolation=cv2.INTER_NEAREST)
+    band = np.full((LINE_HEIGHT * len(lines) + 6, bgr.shape[1], 3), 20, dtype=np.uint8)
     for index, line in enumerate(lines):
-        origin = (4, step * (index + 1) - 2)
-        cv2.putText(bgr, line, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1,
+        origin = (6, LINE_HEIGHT * (index + 1) - 2)
+        cv2.putText(band, line, origin, cv2.FONT_HERSHEY_SIMPLEX, 0.5, (255, 255, 255), 1,
                     cv2.LINE_AA)
-    return bgr
+    return np.vstack([band, bgr])
 
 
 class VideoWriter:
