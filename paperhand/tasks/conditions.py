@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from paperhand.behaviours.registry import NodeSpec
 from paperhand.tasks.catalog import Catalog
 from paperhand.tasks.diagnostics import Diagnostic, Mark, did_you_mean
 from paperhand.tasks.graph import ConditionIR
@@ -102,16 +103,23 @@ class ConditionParser:
             self.report(Diagnostic(name_mark, f"'{name}' is a primitive, not a condition",
                                    hint=f"run it as a step: `- do: {name}`"))
             return None
-        if spec.robots and self.robot not in spec.robots:
-            self.report(Diagnostic(
-                name_mark, f"condition '{name}' runs on {', '.join(spec.robots)}, "
-                f"not on this task's robot '{self.robot}'"))
+        if not runs_on(spec, self.robot, name_mark, self.report):
             return None
         validated = validate(spec.params, params, f"condition '{name}'", self.report,
                              self.context, mark=mark)
         if validated is None:
             return None
         return ConditionIR("leaf", spec.display_name(validated), mark, spec, validated)
+
+
+def runs_on(spec: NodeSpec, robot: str, mark: Mark, report: Report) -> bool:
+    """Whether ``spec`` runs on ``robot``; reports the mismatch when it does not."""
+    if not spec.robots or robot in spec.robots:
+        return True
+    report(Diagnostic(mark, f"{spec.kind} '{spec.name}' runs on {', '.join(spec.robots)}, "
+                      f"not on this task's robot '{robot}'",
+                      hint="change `robot:` or use one of this robot's behaviours"))
+    return False
 
 
 def _with_marks(raw: Any, params: dict[str, Any], renamed: dict[str, str]) -> Any:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from paperhand.tasks.catalog import Catalog
-from paperhand.tasks.conditions import ConditionParser
+from paperhand.tasks.conditions import ConditionParser, runs_on
 from paperhand.tasks.diagnostics import Diagnostic, Mark, did_you_mean
 from paperhand.tasks.graph import ConditionIR, NodeIR
 from paperhand.tasks.schema import (
@@ -146,11 +146,7 @@ class NodeExpander:
             self.report(Diagnostic(name_mark, f"'{name}' is a condition, not a primitive",
                                    hint=f"check it with `- check: {name}` or use it in expect:"))
             return None
-        if spec.robots and self.robot not in spec.robots:
-            self.report(Diagnostic(
-                name_mark, f"primitive '{name}' runs on {', '.join(spec.robots)}, "
-                f"not on this task's robot '{self.robot}'",
-                hint="change `robot:` or use a primitive of this robot"))
+        if not runs_on(spec, self.robot, name_mark, self.report):
             return None
         params = validate(spec.params, args, f"parameters of '{name}'", self.report,
                           self.context, mark=args_mark)

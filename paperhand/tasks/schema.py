@@ -101,12 +101,8 @@ class SequenceNode(Decorations):
     sequence: list[Any] = Field(min_length=1)
 
 
-class SelectorNode(Params):
-    fallback: list[Any] = Field(min_length=1)
-    name: str | None = None
-    expect: Any = None
-    retry: int = Field(default=0, ge=0, le=1000)
-    timeout_s: PositiveFloat | None = None
+class SelectorNode(Decorations):
+    fallback: list[Any] = Field(min_length=1, description="nodes tried in order")  # type: ignore[assignment]
 
 
 class ParallelNode(Decorations):
