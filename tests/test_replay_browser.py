@@ -44,7 +44,19 @@ def test_page_loads_without_errors_and_the_slider_changes_the_view(tmp_path):
     assert report["errors"] == []
     assert report["first"]["statuses"]["0.0"] == "s-RUNNING"
     assert report["last"]["statuses"]["0"] == "s-SUCCESS"
-    assert report["changed_nodes"] >= 3
+    assert report["changed_nodes"] >= 3 and report["forward_tick"] == 1
     assert report["cameras"] == 1 and report["changed_frames"] == 1
     assert report["last"]["clock"].startswith(f"tick {report['ticks'] - 1} ")
     assert report["event_rows"] >= 4 and report["plots"] >= 4
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="needs Chromium (Debian package 'chromium')")
+def test_a_script_error_in_the_page_is_caught(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path / "run", frame_rate_hz=0)])
+    page = write_report(tmp_path / "run")
+    text = page.read_text()
+    page.write_text(text.replace("buildTree(); buildFrames();", "noSuchFunction(); buildFrames();"))
+    dom = _dump_dom(page.resolve().as_uri() + "#selftest", str(tmp_path / "profile"))
+    errors = re.search(r'<pre id="page-errors">(.*?)</pre>', dom, re.S)
+    assert errors is not None and "noSuchFunction" in errors.group(1)
+    assert re.search(r'<pre id="selftest-result"></pre>', dom)
