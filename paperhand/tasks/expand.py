@@ -152,8 +152,10 @@ class NodeExpander:
                           self.context, mark=args_mark)
         if params is None:
             return None
-        return NodeIR("step", scope.named(spec.display_name(params)), raw.mark, spec=spec,
-                      params=params)
+        display = spec.display_name(params)
+        if scope.prefix.endswith(display.removeprefix(spec.name)):
+            display = spec.name  # valley_fold[C→A] / turning_up, not ... / turning_up[C→A]
+        return NodeIR("step", scope.named(display), raw.mark, spec=spec, params=params)
 
     def _call(
         self, macro: Macro, args: Any, args_mark: Mark, name_mark: Mark, scope: Scope
