@@ -84,9 +84,9 @@ class HandMount:
     are the directions of the straight fingers in that plane (set by the spin mechanism).
     """
 
-    position: tuple[float, float, float] = (0.0, 0.0, 0.015)
+    position: tuple[float, float, float] = (0.0, 0.0, 0.02)
     feed_yaw_rad: float = -1.4835
-    return_yaw_rad: float = -0.0873
+    return_yaw_rad: float = -0.1134
 
 
 _CARD_CONTACT = 'contype="1" conaffinity="3"'

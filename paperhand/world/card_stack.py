@@ -37,15 +37,23 @@ class CardStackParams(Params):
     friction_spread: float = Field(0.1, ge=0.0, le=1.0, description="δ range (uniform) or σ")
     friction_distribution: Literal["uniform", "normal"] = "uniform"
     friction_min: float = Field(0.05, gt=0.0, description="no interface below this")
+    friction_values: tuple[float, ...] | None = Field(
+        None, description="explicit μ_i per interface (top first) instead of random draws"
+    )
     case_friction: float = Field(0.8, gt=0.0, le=3.0, description="floor and walls vs card")
     fingertip_friction: float = Field(1.5, gt=0.0, le=3.0, description="rubber vs card")
     press_depth_mm: float = Field(2.5, ge=0.5, le=6.0, description="feed tip into the face")
     contact_from_edge_mm: float = Field(
-        5.5, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
+        13.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
     )
-    lean_deg: float = Field(10.0, ge=0.0, le=25.0)
+    lean_deg: float = Field(20.0, ge=0.0, le=30.0, description="back onto the wall")
     stagger_mm: float = Field(1.5, gt=0.0, le=5.0, description="card i+1 behind card i")
-    floor_overhang_mm: float = Field(43.0, ge=10.0, le=200.0)
+    floor_overhang_mm: float = Field(
+        26.0, ge=10.0, le=200.0, description="floor past the leading edge; beyond it, the bin"
+    )
+    truth_x_thd_mm: float = Field(
+        12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"
+    )
     timestep_s: float = Field(0.0005, gt=0.0, le=0.002)
     camera_width_px: int = Field(256, ge=32, le=1280)
     camera_height_px: int = Field(40, ge=8, le=960)
@@ -63,12 +71,18 @@ class CardStackParams(Params):
             raise ValueError("μ0 − spread must stay above 0 (a card–card friction ≤ 0)")
         if self.case_friction <= self.friction_mu0 + self.friction_spread:
             raise ValueError("case friction must exceed every card–card friction")
+        if self.friction_values is not None and min(self.friction_values, default=1.0) <= 0:
+            raise ValueError("every card–card friction in friction_values must be > 0")
         if self.fingertip_friction <= self.case_friction:
             raise ValueError("fingertip (rubber) friction must exceed the case friction")
         return self
 
 
 def draw_frictions(p: CardStackParams, count: int, rng: np.random.Generator) -> np.ndarray:
+    if p.friction_values is not None:
+        if len(p.friction_values) != count - 1:
+            raise ValueError(f"friction_values needs {count - 1} values for {count} cards")
+        return np.array(p.friction_values, dtype=float)
     if p.friction_distribution == "uniform":
         delta = rng.uniform(-p.friction_spread, p.friction_spread, count - 1)
     else:
@@ -78,10 +92,10 @@ def draw_frictions(p: CardStackParams, count: int, rng: np.random.Generator) -> 
 
 
 GAINS = {
-    "feed_mp": PDGains(6.0, 0.06),
-    "feed_ip": PDGains(2.0, 0.02),
-    "return_mp": PDGains(6.0, 0.06),
-    "return_ip": PDGains(2.0, 0.02),
+    "feed_mp": PDGains(12.0, 0.09),
+    "feed_ip": PDGains(4.0, 0.025),
+    "return_mp": PDGains(12.0, 0.09),
+    "return_ip": PDGains(4.0, 0.025),
     "feed_abduction": PDGains(20.0, 0.2),
     "return_abduction": PDGains(20.0, 0.2),
     "middle_mp": PDGains(5.0, 0.05),
@@ -153,7 +167,7 @@ class CardStackWorld(SimWorld):
         self.data = mujoco.MjData(self.model)
         self._initial_posture()
         mujoco.mj_forward(self.model, self.data)
-        self.truth = StackTruth(self.model, self.geometry, params.camera_axis_x_mm)
+        self.truth = StackTruth(self.model, self.geometry, params.truth_x_thd_mm)
         layout = HandArmLayout(
             name="senoo-hand",
             groups=senoo_hand.GROUPS,

@@ -18,6 +18,7 @@ from paperhand.robots import senoo_hand
 
 CARD_CONTYPE = 'contype="2" conaffinity="1"'
 CASE_CONTYPE = 'contype="1" conaffinity="2"'
+UPPER_WALL_FROM_Z = 0.032
 
 
 @dataclass(frozen=True)
@@ -117,6 +118,12 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
     z = 0.032 * np.cos(g.lean)
     n = (back_offset - z * np.sin(g.lean)) / np.cos(g.lean)
     wall_pos = wall_mid * g.d + n * g.n + np.array([0, 0, z])
+    # above the fingers the wall runs on past the edge: fed cards lean on it, not fall back
+    upper_from, upper_to = wall_to, g.leading_d + 0.1
+    upper_half_h = 0.5 * (0.06 - UPPER_WALL_FROM_Z)
+    uz = (UPPER_WALL_FROM_Z + upper_half_h) * np.cos(g.lean)
+    un = (back_offset - uz * np.sin(g.lean)) / np.cos(g.lean)
+    upper_pos = 0.5 * (upper_from + upper_to) * g.d + un * g.n + np.array([0, 0, uz])
     side_pos = (back_rear - 0.0003 - side_t / 2) * g.d + (g.face_n - 0.01) * g.n
     side_pos[2] = 0.03
     floor_from, floor_to = back_rear - 0.02, g.leading_d + g.floor_overhang
@@ -129,6 +136,9 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
         pos="{_vec(floor_pos)}" quat="{yaw_quat}" {fric} rgba="0.35 0.3 0.25 1" {CASE_CONTYPE}/>
   <geom name="case_wall" type="box" size="{(wall_to - wall_from) / 2:.6g} {wall_t / 2} 0.032"
         pos="{_vec(wall_pos)}" quat="{quat}" {fric} rgba="0.4 0.35 0.3 1" {CASE_CONTYPE}/>
+  <geom name="case_wall_upper" type="box"
+        size="{(upper_to - upper_from) / 2:.6g} {wall_t / 2} {upper_half_h:.6g}"
+        pos="{_vec(upper_pos)}" quat="{quat}" {fric} rgba="0.4 0.35 0.3 0.6" {CASE_CONTYPE}/>
   <geom name="case_side" type="box" size="{side_t / 2} 0.02 0.03" pos="{_vec(side_pos)}"
         quat="{yaw_quat}" {fric} rgba="0.4 0.35 0.3 1" {CASE_CONTYPE}/>
   <geom name="backdrop" type="box" size="0.3 0.002 0.15" pos="{_vec(backdrop)}"
@@ -138,10 +148,15 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
 
 
 def _pairs(frictions: np.ndarray, solref: float) -> str:
+    """One pair per interface; cards two apart also collide (where the card between is
+    absent), with the mean friction, so that no card can pass through another."""
+    pairs = [(i, i + 1, mu) for i, mu in enumerate(frictions)]
+    mean = float(np.mean(frictions)) if len(frictions) else 0.0
+    pairs += [(i, i + 2, mean) for i in range(len(frictions) - 1)]
     return "\n".join(
-        f'    <pair geom1="card{i}" geom2="card{i + 1}" condim="3" '
+        f'    <pair geom1="card{i}" geom2="card{j}" condim="3" '
         f'friction="{mu:.6g} {mu:.6g} 0.005 0.0001 0.0001" solref="{solref:.6g} 1"/>'
-        for i, mu in enumerate(frictions)
+        for i, j, mu in pairs
     )
 
 

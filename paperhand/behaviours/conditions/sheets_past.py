@@ -15,7 +15,7 @@ from paperhand.behaviours.stack_vision import StackCamera
 class SheetsPastParams(StackCamera):
     at_least: int | None = Field(None, ge=0, description="holds when the count is ≥ this")
     at_most: int | None = Field(None, ge=0, description="holds when the count is ≤ this")
-    x_thd_mm: float = Field(8.0, gt=0.0, le=200.0, description="threshold past the rest edge")
+    x_thd_mm: float = Field(12.0, gt=0.0, le=200.0, description="threshold past the rest edge")
 
     @model_validator(mode="after")
     def _bounded(self) -> SheetsPastParams:

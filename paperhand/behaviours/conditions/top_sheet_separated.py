@@ -1,8 +1,10 @@
-"""``top_sheet_separated``: the top sheet's marker is past the separation line x_sep.
+"""``top_sheet_separated``: the top sheet has left the stack, as the stack camera saw it.
 
-x_sep is one sheet length (plus a margin) beyond the rest edge: a sheet whose rear edge is
-there no longer overlaps the stack. Each new sighting (after a frame without one) adds one to
-``context.memory["sheets_separated"]``, which ``sheets_separated`` reads.
+A sheet whose marked rear edge passes x_sep overhangs the case floor by more than half its
+length and drops off into the bin. The condition holds on the frame where a marker that was
+seen past x_sep has left the view (none past x_sep minus a margin), and on later checks at
+that same robot time. Each such event
+adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` reads.
 """
 
 from __future__ import annotations
@@ -16,23 +18,36 @@ from paperhand.behaviours.stack_vision import StackCamera
 
 SEPARATED_KEY = "sheets_separated"
 SIGHTED_KEY = "top_sheet_sighted"
+EVENT_KEY = "top_sheet_separated_at"
 
 
 class TopSheetSeparatedParams(StackCamera):
-    x_sep_mm: float = Field(96.0, gt=0.0, le=400.0, description="rear edge past this: free")
+    x_sep_mm: float = Field(65.0, gt=0.0, le=400.0, description="past this a sheet drops off")
+    gone_margin_mm: float = Field(
+        20.0, ge=0.0, description="gone means no marker past x_sep minus this margin"
+    )
     min_strips: float = Field(0.5, gt=0.0, description="marker area that counts as a sheet")
 
 
 @condition("top_sheet_separated", TopSheetSeparatedParams, robots=("senoo-hand",))
 class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
-    """The top sheet's marker is past x_sep: it no longer overlaps the stack."""
+    """The top sheet passed x_sep and then left the camera's view: it is off the stack."""
 
     def evaluate(self) -> tuple[bool, str]:
-        p, memory = self.params, self.context.memory
+        p, memory, now = self.params, self.context.memory, self.now
+        if memory.get(EVENT_KEY) == now:
+            return True, "top sheet left the stack"
         strips = stack_vision.strips_past(self.context, p, p.x_sep_mm)
-        seen = strips >= p.min_strips
-        if seen and not memory.get(SIGHTED_KEY, False):
-            memory[SEPARATED_KEY] = memory.get(SEPARATED_KEY, 0) + 1
-            self.context.signal(SEPARATED_KEY, memory[SEPARATED_KEY])
-        memory[SIGHTED_KEY] = seen
-        return seen, f"{strips:.2f} strips past x_sep"
+        if strips >= p.min_strips:
+            memory[SIGHTED_KEY] = True
+            return False, f"top sheet past x_sep ({strips:.2f} strips)"
+        if not memory.get(SIGHTED_KEY, False):
+            return False, "no sheet past x_sep"
+        near = stack_vision.strips_past(self.context, p, p.x_sep_mm - p.gone_margin_mm)
+        if near >= p.min_strips:
+            return False, f"top sheet back near x_sep ({near:.2f} strips)"
+        memory[SIGHTED_KEY] = False
+        memory[EVENT_KEY] = now
+        memory[SEPARATED_KEY] = memory.get(SEPARATED_KEY, 0) + 1
+        self.context.signal(SEPARATED_KEY, memory[SEPARATED_KEY])
+        return True, "top sheet left the stack"

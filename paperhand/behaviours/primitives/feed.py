@@ -30,6 +30,8 @@ class FeedParams(FeedStroke):
 class Feed(Primitive[FeedParams]):
     """Feed-finger strokes (Table 1): the top sheets move by friction toward x_thd."""
 
+    max_duration_s = 300.0
+
     def start(self) -> None:
         p, ctx = self.params, self.context
         self.counted = 0

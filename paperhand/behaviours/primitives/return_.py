@@ -3,7 +3,9 @@ top one back onto the stack while the feed finger rests pressing the top sheet."
 
 from __future__ import annotations
 
+import numpy as np
 from py_trees.common import Status
+from pydantic import Field
 
 from paperhand.behaviours import finger_strokes
 from paperhand.behaviours.base import Primitive
@@ -15,7 +17,13 @@ RETURN = "return_finger"
 
 
 class ReturnParams(ReturnStroke):
-    pass
+    feed_lift_rad: float = Field(
+        0.03,
+        ge=0.0,
+        le=0.3,
+        description="the feed finger rests this much less flexed (IP) on the top sheet while "
+        "returning: lighter than when feeding, so the return grip beats card-card friction",
+    )
 
 
 @primitive("return", ReturnParams, robots=("senoo-hand",), label=lambda p: f"{p.strokes}")
@@ -26,6 +34,8 @@ class Return(Primitive[ReturnParams]):
         p, ctx = self.params, self.context
         self.counted = 0
         feed_at_rest = finger_strokes.stop(ctx, FEED, self.now)
+        hold = finger_strokes.rest_posture(ctx, FEED) + np.array([0.0, p.feed_lift_rad])
+        finger_strokes.hold(ctx, FEED, hold, self.now, p.approach_s)
         self.stroke = finger_strokes.start(
             ctx, RETURN, p.sinusoid(), self.now, p.strokes, p.approach_s, feed_at_rest
         )

@@ -1,0 +1,48 @@
+schema: paperhand/task@1
+name: sheet-separation
+description: >
+  Single-sheet separation of Senoo et al. 2024 (§3.3): the feed finger strokes the top cards
+  of a standing stack forward; when the camera sees two or more past x_thd it stops on a stroke
+  boundary, pressing the top card, and the return finger strokes the others back until one
+  remains; feeding goes on until the top card drops off the stack. Repeated sheet by sheet.
+robot: senoo-hand
+params:
+  sheets: {type: integer, default: 7}
+  mu0: {type: number, default: 0.35}
+  mu_spread: {type: number, default: 0.1}
+world:
+  name: card-stack
+  with:
+    friction_mu0: "${mu0}"
+    friction_spread: "${mu_spread}"
+    friction_distribution: uniform
+stack:
+  size_mm: [91, 55]
+  count: 20
+  thickness_mm: 0.2
+  mass_g: 1.5
+steps:
+  - name: separate sheets
+    repeat:
+      - name: one sheet
+        repeat:
+          - fallback:
+              - name: feed while one sheet at most is past x_thd
+                guard:
+                  all:
+                    - {sheets_past: {at_most: 1}}
+                    - {not: top_sheet_separated}
+                steps:
+                  - do: feed
+                    with: {strokes: 1000}
+              - check: top_sheet_separated
+              - name: return until one remains
+                repeat:
+                  - do: return
+                until: {sheets_past: {at_most: 1}}
+                max_iterations: 200
+        until: top_sheet_separated
+        max_iterations: 200
+    until: {sheets_separated: {at_least: "${sheets}"}}
+    max_iterations: 100
+timeout_s: 60

@@ -1,0 +1,55 @@
+"""The periodic trajectory generator θ = α sin(ωt + φ) + β and its stroke boundaries."""
+
+import math
+
+import numpy as np
+import pytest
+
+from paperhand.behaviours.primitives.feed import FeedParams
+from paperhand.robots.periodic import PeriodicStroke, Sinusoid
+
+
+def _sinusoid(boundary: float = 0.0) -> Sinusoid:
+    return FeedParams(boundary_rad=boundary).sinusoid()
+
+
+def test_follows_equation_7():
+    s = _sinusoid()
+    for t in (0.0, 0.013, 0.1, 0.37):
+        expected = [
+            0.1 * math.sin(8 * math.pi * t + math.pi) + 0.2,
+            0.3 * math.sin(8 * math.pi * t + math.pi / 2) + 1.2,
+        ]
+        assert s.at(t) == pytest.approx(expected)
+    assert s.period_s == pytest.approx(0.25)
+
+
+def test_stroke_starts_and_ends_on_its_boundary():
+    s = _sinusoid(boundary=2.787)
+    stroke = PeriodicStroke(
+        s, begin_s=1.0, origin=np.array([0.0, 0.5]), strokes=3, approach_s=0.1, lead_in=True
+    )
+    assert stroke(1.0) == pytest.approx([0.0, 0.5])
+    assert stroke.start_s == pytest.approx(1.0 + 0.1 + 0.125)
+    assert stroke(stroke.start_s) == pytest.approx(s.boundary_posture)
+    assert stroke.end_s == pytest.approx(stroke.start_s + 0.75)
+    assert stroke(stroke.end_s + 5.0) == pytest.approx(s.boundary_posture)
+    assert stroke.strokes_done(stroke.start_s + 0.3) == 1
+    # continuous: the approach ends where the lead-in begins
+    join = stroke.start_s - stroke.lead_s
+    assert stroke(join - 1e-6) == pytest.approx(stroke(join + 1e-6), abs=1e-4)
+
+
+def test_stop_at_next_boundary_finishes_the_current_stroke():
+    stroke = PeriodicStroke(_sinusoid(), 0.0, np.zeros(2), strokes=None)
+    assert math.isinf(stroke.end_s)
+    end = stroke.stop_at_next_boundary(0.6)
+    assert end == pytest.approx(0.75)
+    assert stroke.finished(0.75) and not stroke.finished(0.74)
+
+
+def test_reversed_path_runs_backwards():
+    s = _sinusoid(boundary=0.7)
+    r = s.reversed()
+    for t in (0.01, 0.05, 0.2):
+        assert r.at(t) == pytest.approx(s.at(-t))

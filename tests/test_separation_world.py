@@ -1,0 +1,94 @@
+"""The card-stack world: strokes move cards only through contact friction, as the friction
+argument of Senoo et al. predicts, and the camera count agrees with ground truth."""
+
+import mujoco
+import numpy as np
+import py_trees
+import pytest
+
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+from paperhand.behaviours import stack_vision
+from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.primitives.feed import Feed, FeedParams
+from paperhand.behaviours.primitives.return_ import Return, ReturnParams
+from paperhand.behaviours.stack_vision import StackCamera
+from paperhand.sheet import SheetSpec
+from paperhand.world.card_stack import CardStackParams, build
+
+STACK = SheetSpec(size_mm=(91, 55), kind="stack", count=20, thickness_mm=0.2, mass_g=1.5)
+
+
+def _world(top):
+    """μ of the top interfaces as given, 0.5 below them."""
+    frictions = tuple(top) + (0.5,) * (STACK.count - 1 - len(top))
+    world = build(CardStackParams(friction_values=frictions), STACK, seed=0)
+    return world, RunContext(robot=world.robot, sheet=STACK)
+
+
+def _run(node, context):
+    node.setup(context=context)
+    while True:
+        node.tick_once()
+        if node.status != py_trees.common.Status.RUNNING:
+            return node.status
+        context.robot.advance()
+
+
+def _moved_mm(world):
+    rear, _ = world.truth._rear_and_lead(world.data)
+    rest = np.array([world.geometry.rest_rear_d(i) for i in range(world.geometry.count)])
+    return (rear - rest) * 1000.0
+
+
+def test_feed_drags_only_the_top_card_when_its_interface_is_weakest():
+    world, context = _world((0.2,))
+    assert _run(Feed("feed", FeedParams(strokes=4)), context) == py_trees.common.Status.SUCCESS
+    moved = _moved_mm(world)
+    assert moved[0] > 15.0
+    assert np.all(np.abs(moved[1:]) < 3.0), moved  # cards behind creep a little
+    assert context.signals["feed_ops"] == 4
+
+
+def test_feed_drags_the_group_above_the_weakest_interface():
+    world, context = _world((0.5, 0.2))
+    _run(Feed("feed", FeedParams(strokes=4)), context)
+    moved = _moved_mm(world)
+    assert moved[0] > 15.0 and moved[1] > 15.0, moved
+    assert np.all(np.abs(moved[2:]) < 3.0), moved
+
+
+def test_return_pushes_back_all_but_the_top_card():
+    world, context = _world((0.5, 0.2))
+    _run(Feed("feed", FeedParams(strokes=5)), context)
+    before = _moved_mm(world)
+    _run(Return("return", ReturnParams(strokes=4)), context)
+    after = _moved_mm(world)
+    assert before[1] - after[1] > 3.0, (before, after)
+    assert abs(before[0] - after[0]) < 2.0, (before, after)
+    assert context.signals["return_ops"] == 4
+
+
+def test_camera_count_agrees_with_ground_truth():
+    world, context = _world((0.2,))
+    camera = StackCamera()
+    assert round(stack_vision.strips_past(context, camera, 12.0)) == 0
+    _run(Feed("feed", FeedParams(strokes=5)), context)
+    moved = _moved_mm(world)
+    assert moved[0] > 14.0 and moved[1] < 8.0
+    assert round(stack_vision.strips_past(context, camera, 12.0)) == 1
+
+
+def test_watchdog_names_an_ejected_card():
+    world, _ = _world(())
+    data = mujoco.MjData(world.model)
+    data.qpos[:] = world.data.qpos
+    card = world.model.joint("card2").qposadr[0]
+    data.qpos[card : card + 3] = [0.0, 0.0, -0.5]
+    mujoco.mj_forward(world.model, data)
+    assert "card 2 ejected" in world.truth.watch(world.model, data)
+
+
+@pytest.mark.parametrize("bad", [(0.3,) * 18, (0.3,) * 20])
+def test_friction_values_must_match_the_stack(bad):
+    with pytest.raises(ValueError):
+        build(CardStackParams(friction_values=bad), STACK, seed=0)
