@@ -93,3 +93,13 @@ def test_not_a_trace_is_refused(tmp_path):
         read_trace(tmp_path)
     with pytest.raises(TraceFormatError):
         read_trace(tmp_path / "missing")
+
+
+def test_robot_state_is_read_at_its_own_rate(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0, state_rate_hz=20)])
+    lines = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]
+    ticks = [line["tick"] for line in lines if "robot" in line]
+    assert ticks[:3] == [0, 5, 10]
+    trace = read_trace(tmp_path)
+    positions = trace.fingertip("feed")[0]
+    assert (positions[1:5] == positions[0]).all() and (positions[5] != positions[0]).any()

@@ -47,12 +47,29 @@ def _sanitised(value: Any) -> Any:
     return value
 
 
+class _RateClock:
+    """Due once per period of robot time (at t = 0, 1/rate, 2/rate, ...); always if no rate."""
+
+    def __init__(self, rate_hz: float | None) -> None:
+        self.rate_hz = rate_hz
+        self._next_index = 0
+
+    def due(self, time_s: float) -> bool:
+        if self.rate_hz is None:
+            return True
+        if self.rate_hz <= 0 or time_s * self.rate_hz < self._next_index - 1e-9:
+            return False
+        self._next_index = math.floor(time_s * self.rate_hz + 1e-9) + 1
+        return True
+
+
 class TraceWriter:
     """Writes ``trace.jsonl`` (and ``frames/``) into ``out_dir`` while the run goes.
 
     ``cameras=None`` records every camera the robot describes, ``()`` none; frames are taken
-    every ``1 / frame_rate_hz`` seconds of robot time. ``started`` chains :meth:`on_event`
-    onto ``context.on_event``, so events reach the trace without more wiring.
+    every ``1 / frame_rate_hz`` seconds of robot time, the robot state every
+    ``1 / state_rate_hz`` (``None``: every tick). ``started`` chains :meth:`on_event` onto
+    ``context.on_event``, so events reach the trace without more wiring.
     """
 
     def __init__(
@@ -61,9 +78,11 @@ class TraceWriter:
         frame_rate_hz: float = 5.0,
         cameras: tuple[str, ...] | list[str] | None = None,
         jpeg_quality: int = 85,
+        state_rate_hz: float | None = 100.0,
     ) -> None:
         self.out_dir = Path(out_dir)
         self.frame_rate_hz = frame_rate_hz
+        self.state_rate_hz = state_rate_hz
         self.cameras = None if cameras is None else tuple(cameras)
         self.jpeg_quality = jpeg_quality
         self._file: IO[str] | None = None
@@ -87,7 +106,8 @@ class TraceWriter:
         described = robot.describe()
         cameras = described.get("cameras", ()) if self.cameras is None else self.cameras
         self._cameras = tuple(cameras) if self.frame_rate_hz > 0 else ()
-        self._next_frame_index = 0
+        self._frame_clock = _RateClock(self.frame_rate_hz)
+        self._state_clock = _RateClock(self.state_rate_hz)
         self._file = self.path.open("w", encoding="utf-8")
         header = {
             "kind": "header",
@@ -99,6 +119,7 @@ class TraceWriter:
             "decision_period_s": robot.decision_period_s,
             "control_period_s": robot.control_period_s,
             "frame_rate_hz": self.frame_rate_hz,
+            "state_rate_hz": self.state_rate_hz,
             "cameras": list(self._cameras),
             "nodes": describe_tree(root),
             **self._robot_state.layout(),
@@ -129,10 +150,11 @@ class TraceWriter:
         signal_changes = self._signal_changes(context.signals)
         if signal_changes:
             record["signals"] = signal_changes
-        state = self._robot_state.read()
-        if state != self._last_robot:
-            record["robot"] = state
-            self._last_robot = state
+        if self._state_clock.due(time_s):
+            state = self._robot_state.read()
+            if state != self._last_robot:
+                record["robot"] = state
+                self._last_robot = state
         frames = self._capture_frames(robot, time_s)
         if frames:
             record["frames"] = frames
@@ -197,9 +219,8 @@ class TraceWriter:
         return candidates[0] if candidates else None
 
     def _capture_frames(self, robot: HandArm, time_s: float) -> dict[str, str]:
-        if not self._cameras or time_s * self.frame_rate_hz < self._next_frame_index - 1e-9:
+        if not self._cameras or not self._frame_clock.due(time_s):
             return {}
-        self._next_frame_index = math.floor(time_s * self.frame_rate_hz + 1e-9) + 1
         frames = {}
         for camera in self._cameras:
             relative = Path(FRAMES_DIR) / camera / f"{self._tick:07d}.jpg"
