@@ -98,7 +98,7 @@ def test_not_a_trace_is_refused(tmp_path):
 def test_robot_state_is_read_at_its_own_rate(tmp_path):
     run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0, state_rate_hz=20)])
     lines = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]
-    ticks = [line["tick"] for line in lines if "robot" in line]
+    ticks = [line["tick"] for line in lines if line["kind"] == "tick" and "robot" in line]
     assert ticks[:3] == [0, 5, 10]
     trace = read_trace(tmp_path)
     positions = trace.fingertip("feed")[0]
