@@ -78,8 +78,8 @@ def _model_entry(spec: NodeSpec) -> ET.Element:
     for field_name, field in spec.params.model_fields.items():
         port = ET.SubElement(entry, "input_port", name=port_name(field_name),
                              type=_port_type(field.annotation))
-        if not field.is_required():
-            default = field.get_default(call_default_factory=True)
+        default = None if field.is_required() else field.get_default(call_default_factory=True)
+        if default is not None:
             port.set("default", port_value(json.loads(json.dumps(default, default=str))))
         port.text = _port_description(field) or None
     return entry
@@ -107,7 +107,8 @@ class _Exporter:
         params = getattr(node, "params", None)
         values = params.model_dump(mode="json") if params is not None else {}
         for field_name, value in values.items():
-            element.set(port_name(field_name), port_value(value))
+            if value is not None:
+                element.set(port_name(field_name), port_value(value))
         return element
 
     def _control(self, node: py_trees.behaviour.Behaviour) -> tuple[str, dict[str, str]]:
@@ -124,8 +125,10 @@ class _Exporter:
         if isinstance(node, py_trees.decorators.Retry):
             return "RetryUntilSuccessful", {"num_attempts": str(node.num_failures)}
         if isinstance(node, RepeatUntil):
-            return self._declared("Control", "RepeatUntil", {
-                "count": port_value(node.count), "max_iterations": str(node.max_iterations)})
+            ports = {"max_iterations": str(node.max_iterations)}
+            if node.count is not None:
+                ports["count"] = str(node.count)
+            return self._declared("Control", "RepeatUntil", ports)
         if isinstance(node, py_trees.composites.Sequence):
             return ("Sequence" if node.memory else "ReactiveSequence"), {}
         if isinstance(node, py_trees.composites.Selector):
@@ -141,11 +144,11 @@ class _Exporter:
 
     def _declared(self, kind: str, node_id: str, ports: dict[str, str]) -> tuple[str, dict]:
         """A node type BehaviorTree.CPP does not ship: used by ID, declared in the model."""
-        if node_id not in self.custom:
-            entry = ET.Element(kind, ID=node_id)
-            for port in ports:
+        entry = self.custom.setdefault(node_id, ET.Element(kind, ID=node_id))
+        declared = {port.get("name") for port in entry}
+        for port in ports:
+            if port not in declared:
                 ET.SubElement(entry, "input_port", name=port, type="std::string")
-            self.custom[node_id] = entry
         return node_id, ports
 
 
