@@ -8,7 +8,7 @@ camera) sweeping over a pile of 20 cards, ticked by a 16-node tree. The stand-in
 measuring the observers only: its physics cost per tick is close to a card-stack world's.
 
     python bench/bench_trace_overhead.py --duration 10 --repeats 3
-    python bench/bench_trace_overhead.py --task sheet-separation --repeats 3
+    python bench/bench_trace_overhead.py --task sheet-separation --set sheets=1 --repeats 3
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ from paperhand.params import Params
 from paperhand.robots.interface import CameraIntrinsics, Frame, HandArm, Pose
 from paperhand.sheet import SheetSpec
 from paperhand.tasks.runner import run_tree
+from paperhand.trace.reader import read_trace
 from paperhand.trace.writer import TraceWriter
 from paperhand.views.live import LiveView
 
@@ -186,6 +187,28 @@ def stand_in_tree(duration_s: float) -> py_trees.trees.BehaviourTree:
     return py_trees.trees.BehaviourTree(py_trees.composites.Sequence("stand-in", True, steps))
 
 
+class _Timed:
+    """Wraps an observer and adds up the time spent inside its calls."""
+
+    def __init__(self, observer: object, clock: list[float]) -> None:
+        self.observer = observer
+        self.clock = clock
+
+    def _call(self, method: str, *args: object) -> None:
+        start = time.perf_counter()
+        getattr(self.observer, method)(*args)
+        self.clock[0] += time.perf_counter() - start
+
+    def started(self, *args: object) -> None:
+        self._call("started", *args)
+
+    def ticked(self, *args: object) -> None:
+        self._call("ticked", *args)
+
+    def finished(self, *args: object) -> None:
+        self._call("finished", *args)
+
+
 def _folder_bytes(folder: Path) -> tuple[int, int]:
     trace = folder / "trace.jsonl"
     frames = sum(p.stat().st_size for p in (folder / "frames").rglob("*") if p.is_file())
@@ -203,11 +226,11 @@ def stand_in_run(duration_s: float, observers: list) -> float:
     return time.process_time() - start
 
 
-def task_run(task: str, observers: list, folder: Path) -> float:
+def task_run(task: str, overrides: dict[str, str], observers: list, folder: Path) -> float:
     from paperhand.session import run
 
     start = time.process_time()
-    run(task, 0, folder, observers=lambda _: observers)
+    run(task, 0, folder, overrides, observers=lambda _: observers)
     return time.process_time() - start
 
 
@@ -215,6 +238,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", help="a shipped task to run instead of the stand-in")
     parser.add_argument("--duration", type=float, default=10.0, help="stand-in run, robot s")
+    parser.add_argument("--set", action="append", default=[], metavar="K=V",
+                        help="task parameter override, as paperhand run --set")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--frame-rate", type=float, default=5.0)
     args = parser.parse_args()
@@ -224,28 +249,37 @@ def main() -> None:
         "live": lambda folder: [LiveView(Console(file=io.StringIO(), force_terminal=True))],
     }
     walls: dict[str, list[float]] = {name: [] for name in configs}
+    inside: dict[str, list[float]] = {name: [] for name in configs}
     sizes: list[tuple[int, int]] = []
     with tempfile.TemporaryDirectory() as scratch:
         for repeat in range(args.repeats):
             for name, make in configs.items():
                 folder = Path(scratch) / f"{name}-{repeat}"
-                observers = make(folder)
+                clock = [0.0]
+                observers = [_Timed(observer, clock) for observer in make(folder)]
                 if args.task:
-                    walls[name].append(task_run(args.task, observers, folder))
+                    overrides = dict(item.split("=", 1) for item in args.set)
+                    walls[name].append(task_run(args.task, overrides, observers, folder))
                 else:
                     walls[name].append(stand_in_run(args.duration, observers))
+                inside[name].append(clock[0])
                 if name == "trace":
                     sizes.append(_folder_bytes(folder))
+                    sim_s = read_trace(folder).times[-1]
     plain = statistics.median(walls["plain"])
     print(f"{args.task or f'stand-in, {args.duration:g} s of robot time'}: "
           f"{args.repeats} repeats, medians")
+    print("  whole-run CPU time (noisy on a shared machine), and wall time inside the observers:")
     for name, values in walls.items():
+        observed = statistics.median(inside[name])
         print(f"  {name:6s} {statistics.median(values):7.3f} s CPU   "
               f"ratio {statistics.median(values) / plain:5.3f}   "
-              f"(all: {', '.join(f'{v:.3f}' for v in values)})")
+              f"(all: {', '.join(f'{v:.3f}' for v in values)})   "
+              f"inside observers {observed:6.3f} s = {1 + observed / plain:5.3f} x plain")
     jsonl, frames = sizes[-1]
-    print(f"  trace: {jsonl / 1e3:.1f} kB trace.jsonl + {frames / 1e3:.1f} kB frames "
-          f"at {args.frame_rate:g} Hz")
+    print(f"  trace of {sim_s:.1f} s of robot time: {jsonl / 1e3:.1f} kB trace.jsonl + "
+          f"{frames / 1e3:.1f} kB frames at {args.frame_rate:g} Hz "
+          f"({(jsonl + frames) / 1e3 * 30 / sim_s:.0f} kB per 30 s)")
 
 
 if __name__ == "__main__":
