@@ -14,10 +14,10 @@ import shutil
 import subprocess
 
 import pytest
+from _trace_double import ScriptedHand, run, sample_tree
 
 from paperhand.trace.writer import TraceWriter
 from paperhand.views.replay import write_report
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 CHROMIUM = next((shutil.which(name) for name in ("chromium", "chromium-browser")
                  if shutil.which(name)), None)

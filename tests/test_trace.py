@@ -6,10 +6,10 @@ import json
 
 import numpy as np
 import pytest
+from _trace_double import ScriptedHand, run, sample_tree
 
 from paperhand.trace.reader import TraceFormatError, read_frame, read_trace
 from paperhand.trace.writer import TraceWriter
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 
 @pytest.fixture(scope="module")

@@ -5,13 +5,13 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import py_trees
+from _trace_double import SPECS, CornerNear, CornerParams, Stroke, StrokeParams, sample_tree
 
 from paperhand.behaviours.guard import Guard
 from paperhand.behaviours.logic import Not
 from paperhand.behaviours.repeat_until import RepeatUntil
 from paperhand.behaviours.sim_timeout import SimTimeout
 from paperhand.views.btcpp import to_btcpp_xml
-from tests._trace_double import SPECS, CornerNear, CornerParams, Stroke, StrokeParams, sample_tree
 
 BUILTIN = {"Sequence", "ReactiveSequence", "Fallback", "ReactiveFallback", "Parallel",
            "Inverter", "RetryUntilSuccessful", "Timeout"}

@@ -5,10 +5,10 @@ from __future__ import annotations
 import io
 import re
 
+from _trace_double import ScriptedHand, run, sample_tree
 from rich.console import Console
 
 from paperhand.views.live import LiveView
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 
 def test_live_view_shows_statuses_time_and_the_running_primitive():

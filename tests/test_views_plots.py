@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import matplotlib.image
+from _trace_double import ScriptedHand, run, sample_tree
 
 from paperhand.trace.writer import TraceWriter
 from paperhand.views.plots import plot_run
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 
 def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):

@@ -5,9 +5,10 @@ from __future__ import annotations
 import json
 import re
 
+from _trace_double import ScriptedHand, run, sample_tree
+
 from paperhand.trace.writer import TraceWriter
 from paperhand.views.replay import write_report
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 
 def _page_data(page: str) -> dict:
@@ -54,8 +55,7 @@ def test_a_killed_run_replays_up_to_its_last_tick(tmp_path):
 
 def test_event_log_leaves_out_failures_that_only_steer_the_tree(tmp_path):
     import py_trees
-
-    from tests._trace_double import CornerNear, CornerParams, Stroke, StrokeParams
+    from _trace_double import CornerNear, CornerParams, Stroke, StrokeParams
 
     steer = py_trees.composites.Selector("check or stroke", memory=True, children=[
         CornerNear("near", CornerParams(within_mm=0.1)), Stroke("stroke", StrokeParams())])

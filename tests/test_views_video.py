@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import cv2
 import pytest
+from _trace_double import ScriptedHand, run, sample_tree
 
 from paperhand.views.video import VideoWriter
-from tests._trace_double import ScriptedHand, run, sample_tree
 
 
 def test_video_has_one_frame_per_period_of_robot_time(tmp_path):
