@@ -37,6 +37,14 @@ def _observers(
     return watchers
 
 
+def _shown(value: Any) -> str:
+    if isinstance(value, float):
+        return str(int(value)) if value.is_integer() else f"{value:.3f}"
+    if isinstance(value, list) and len(value) > 8:
+        return f"[{len(value)} values]"
+    return str(value)
+
+
 def summary_table(result: dict[str, Any]) -> Table:
     table = Table(title=f"{result['task']} — seed {result['seed']}", show_header=False)
     table.add_column("what")
@@ -47,7 +55,7 @@ def summary_table(result: dict[str, Any]) -> Table:
     table.add_row("time", f"{sim:.2f} s simulated in {wall:.2f} s "
                   f"(×{sim / wall if wall else 0:.2f} real time)")
     for key, value in sorted(result.get("metrics", {}).items()):
-        table.add_row(key, f"{value:.3f}" if isinstance(value, float) else str(value))
+        table.add_row(key, _shown(value))
     return table
 
 
