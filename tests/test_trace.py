@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 from _trace_double import ScriptedHand, run, sample_tree
+from py_trees.common import Status
 
 from paperhand.trace.reader import TraceFormatError, read_frame, read_trace
 from paperhand.trace.writer import TraceWriter
@@ -103,3 +104,15 @@ def test_robot_state_is_read_at_its_own_rate(tmp_path):
     trace = read_trace(tmp_path)
     positions = trace.fingertip("feed")[0]
     assert (positions[1:5] == positions[0]).all() and (positions[5] != positions[0]).any()
+
+
+def test_events_after_the_last_tick_go_with_it(tmp_path):
+    tree, writer = sample_tree(), TraceWriter(tmp_path, frame_rate_hz=0)
+    run(tree, ScriptedHand(), [writer], stop_after=10)
+    tree.root.stop(Status.INVALID)
+    writer.finished({"status": "FAILURE", "reason": "task timeout_s reached"})
+    trace = read_trace(tmp_path)
+    assert trace.complete and trace.ticks == 10
+    last = trace.events[-1]
+    assert (last.kind, last.node_id, last.tick) == ("stopped", "0.0", 9)
+    assert last.time_s == pytest.approx(trace.times[-1])

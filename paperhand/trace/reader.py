@@ -198,7 +198,7 @@ def read_trace(directory: str | os.PathLike[str]) -> Trace:
         status_changes=status,
         feedback_changes=feedback,
         signal_changes=signals,
-        events=[event for event in events if event.tick < len(times) or result is not None],
+        events=[event for event in events if event.tick < len(times)],
         frames=frames,
         joint_positions=column("q", (joints,)),
         joint_torques=column("tau", (joints,)),

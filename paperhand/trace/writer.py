@@ -87,6 +87,7 @@ class TraceWriter:
         self.jpeg_quality = jpeg_quality
         self._file: IO[str] | None = None
         self._tick = 0
+        self._last_time_s = 0.0
         self._pending_events: list[tuple[str, str, str]] = []
 
     @property
@@ -158,24 +159,26 @@ class TraceWriter:
         frames = self._capture_frames(robot, time_s)
         if frames:
             record["frames"] = frames
-        for node, kind, message in self._pending_events:
-            event = {"kind": "event", "tick": self._tick, "t": time_s, "node": node}
-            event.update(node_id=self._event_node_id(node, status_changes), event=kind)
-            event["message"] = message
-            self._write(event)
-        self._pending_events.clear()
+        self._write_events(self._tick, time_s, status_changes)
         self._write(record)
+        self._last_time_s = time_s
         self._tick += 1
 
     def finished(self, result: dict[str, Any]) -> None:
         if self._file is None:
             return
-        for node, kind, message in self._pending_events:
-            self._write({"kind": "event", "tick": self._tick, "node": node, "node_id": None,
-                         "event": kind, "message": message})
+        # Events after the last tick (a tree interrupted at the timeout) go with that tick.
+        self._write_events(max(self._tick - 1, 0), self._last_time_s, {})
         self._write({"kind": "end", "ticks": self._tick, "result": _sanitised(result)})
         self._file.close()
         self._file = None
+
+    def _write_events(self, tick: int, time_s: float, status_changes: dict[str, str]) -> None:
+        for node, kind, message in self._pending_events:
+            self._write({"kind": "event", "tick": tick, "t": time_s, "node": node,
+                         "node_id": self._event_node_id(node, status_changes), "event": kind,
+                         "message": message})
+        self._pending_events.clear()
 
     def _write(self, record: dict[str, Any]) -> None:
         assert self._file is not None, "TraceWriter.started() was not called"
