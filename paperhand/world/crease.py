@@ -40,6 +40,7 @@ class CreaseModel:
         self.flex_id = flex_id
         self.finger_geoms = finger_geoms
         self.rule = rule
+        self._finger_ids = np.array(sorted(finger_geoms))
         self.state = CreaseState()
         start, count = model.flex_edgeadr[flex_id], model.flex_edgenum[flex_id]
         self.edges = model.flex_edge[start : start + count].copy()
@@ -67,12 +68,11 @@ class CreaseModel:
     def finger_presses(self, data: mujoco.MjData) -> list[tuple[np.ndarray, float]]:
         """(position, normal force) of every finger contact on this flex."""
         presses = []
-        for i in range(data.ncon):
+        geoms = data.contact.geom[: data.ncon]
+        fingers = np.isin(geoms, self._finger_ids).any(axis=1)
+        on_flex = (data.contact.flex[: data.ncon] == self.flex_id).any(axis=1)
+        for i in np.flatnonzero(fingers & on_flex):
             contact = data.contact[i]
-            if self.flex_id not in contact.flex:
-                continue
-            if not any(g in self.finger_geoms for g in contact.geom):
-                continue
             mujoco.mj_contactForce(self.model, data, i, self._force)
             presses.append((contact.pos.copy(), abs(float(self._force[0]))))
         return presses

@@ -68,7 +68,7 @@ def marker_squares(sheet: SheetSpec, side_mm: float = 20.0) -> dict[str, tuple[f
 
 def texture_image(sheet: SheetSpec) -> np.ndarray:
     """White paper with the marker squares; row 0 is the sheet's y = 0 edge."""
-    w, h = (int(round(s * TEXTURE_PX_PER_MM)) for s in sheet.size_mm)
+    w, h = (round(s * TEXTURE_PX_PER_MM) for s in sheet.size_mm)
     image = np.full((h, w, 3), 235, dtype=np.uint8)
     for point, (x0, y0, x1, y1) in marker_squares(sheet).items():
         colour = np.array(RGB[sheet.markers[point]]) * 255
@@ -109,6 +109,7 @@ def sheet_body(
         <elasticity young="{material.young_pa}" poisson="{material.poisson}"
           thickness="{material.thickness_m}" elastic2d="both" damping="{material.damping}"/>
         <contact solimp="0.9999 0.99999 0.001" friction="{material.friction}" condim="3"
+          contype="3" conaffinity="3"
           selfcollide="auto"/>
       </flexcomp>"""
 

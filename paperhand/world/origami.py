@@ -1,0 +1,221 @@
+"""The origami table: the dual-arm robot, a sheet of paper that creases, an RGB-D camera.
+
+Randomised per run (seeded): the sheet's position (±``position_jitter_mm``) and rotation
+(±``rotation_jitter_deg``), paper and table friction, camera noise. Ground truth leaves the
+world only through :meth:`OrigamiWorld.metrics`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+from pydantic import Field
+
+from paperhand.params import Params
+from paperhand.robots import dual_arm
+from paperhand.robots.interface import HandArm, RobotFault
+from paperhand.sheet import SheetSpec
+from paperhand.world.base import SimWorld, WorldSpec, register_world
+from paperhand.world.crease import CreaseModel, CreaseRule
+from paperhand.world.origami_robot import CameraSpec, DualArmRobot
+from paperhand.world.paper_sheet import (
+    SHEET_NAME,
+    PaperMaterial,
+    paint_markers,
+    sheet_assets,
+    sheet_body,
+    union_jack,
+)
+from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
+
+TABLE_HALF_M = 0.35
+CAMERA = "overhead"
+
+
+class OrigamiParams(Params):
+    position_jitter_mm: float = Field(10.0, ge=0, le=30, description="sheet offset bound")
+    rotation_jitter_deg: float = Field(5.0, ge=0, le=30, description="sheet rotation bound")
+    paper_friction: tuple[float, float] = Field((0.45, 0.55), description="paper μ range")
+    table_friction: tuple[float, float] = Field((0.35, 0.45), description="table μ range")
+    rgb_noise: float = Field(2.0, ge=0, description="camera RGB noise σ (0-255)")
+    depth_noise_mm: float = Field(0.5, ge=0, description="depth noise σ")
+    camera_size_px: tuple[int, int] = Field((400, 300), description="width, height")
+    cells: int = Field(16, ge=4, le=32, description="mesh cells per side (even)")
+    timestep_s: float = Field(0.001, gt=0, le=0.002, description="physics and control period")
+    crease_angle_deg: float = Field(90.0, gt=0, lt=180, description="crease rule: fold angle")
+    crease_force_n: float = Field(1.0, gt=0, description="crease rule: finger force nearby")
+    fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
+
+
+class OrigamiWorld(SimWorld):
+    def __init__(self, params: OrigamiParams, sheet: SheetSpec, seed: int) -> None:
+        self.params, self.sheet = params, sheet
+        rng = np.random.default_rng(seed)
+        jitter = params.position_jitter_mm / 1000.0
+        self.offset = rng.uniform(-jitter, jitter, 2)
+        self.yaw = np.radians(rng.uniform(-params.rotation_jitter_deg, params.rotation_jitter_deg))
+        paper_mu = float(rng.uniform(*params.paper_friction))
+        table_mu = float(rng.uniform(*params.table_friction))
+        size = np.array(sheet.size_mm) / 1000.0
+        rotation = _rot2(self.yaw)
+        origin = np.r_[self.offset - rotation @ (size / 2), 0.0002]
+        self.rest_points, _ = union_jack(params.cells, tuple(size))
+        self.point_vertex = {
+            name: int(np.argmin(np.linalg.norm(self.rest_points[:, :2] - sheet.point(name), axis=1)))
+            for name in sheet.points
+        }
+        corners = {n: v for n, v in self.point_vertex.items() if _is_corner(sheet, n)}
+        model_xml = _scene_xml(params, sheet, origin, self.yaw, paper_mu, table_mu, corners)
+        self.model = mujoco.MjModel.from_xml_string(model_xml)
+        self.model.vis.quality.offsamples = 0
+        paint_markers(self.model, sheet)
+        self.data = mujoco.MjData(self.model)
+        self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
+        self.vert0 = int(self.model.flex_vertadr[self.flex_id])
+        finger_geoms = {
+            mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
+            for f in dual_arm.FINGERTIPS
+        }
+        self.crease = CreaseModel(
+            self.model, self.flex_id, finger_geoms,
+            CreaseRule(angle_deg=params.crease_angle_deg, force_n=params.crease_force_n),
+        )
+        w, h = params.camera_size_px
+        camera = CameraSpec(CAMERA, w, h, params.depth_noise_mm / 1000.0, params.rgb_noise)
+        self._robot = DualArmRobot(
+            self.model, self.data, [camera], np.random.default_rng(seed + 7919),
+            after_step=self._after_step, grip=self._grip,
+        )
+        self.pinch = PinchModel(
+            self.model,
+            {n: self.vert0 + v for n, v in corners.items()},
+            ["m1", "m2"],
+            PinchRule(),
+            lambda f: float(np.linalg.norm(self._robot.fingertip_force(f))),
+        )
+        for _ in range(200):
+            mujoco.mj_step(self.model, self.data)
+        self.start_positions = self._vertices().copy()
+
+    @property
+    def robot(self) -> HandArm:
+        return self._robot
+
+    def _vertices(self) -> np.ndarray:
+        n = self.model.flex_vertnum[self.flex_id]
+        return self.data.flexvert_xpos[self.vert0 : self.vert0 + n]
+
+    def _grip(self, fingertip: str, closed: bool) -> None:
+        self.pinch.command(fingertip, closed, self.data)
+
+    def _after_step(self, data: mujoco.MjData) -> None:
+        self.crease.after_step(data)
+        self.pinch.after_step(data)
+        x = self._vertices()
+        if x[:, 2].min() < -0.005 or np.abs(x[:, :2]).max() > TABLE_HALF_M:
+            raise RobotFault("the sheet left the table", float(data.time))
+        for f in dual_arm.FINGERTIPS:
+            site = self._robot.fingertip_pose(f).position
+            if site[2] < dual_arm.TIP_RADIUS_M * 0.4:
+                raise RobotFault(f"fingertip {f} went through the sheet into the table",
+                                 float(data.time))
+
+    def point_position(self, name: str) -> np.ndarray:
+        """Ground truth: where a named sheet point is now (m)."""
+        return self._vertices()[self.point_vertex[name]].copy()
+
+    def metrics(self) -> dict[str, Any]:
+        bring, onto = self.params.fold
+        x = self._vertices()
+        p, q = self.point_position(bring), self.point_position(onto)
+        creased = self.crease.creased_edges()
+        line = self._crease_line_edges(bring, onto)
+        on_line = [e for e in creased if e in line]
+        return {
+            "fold": f"{bring}->{onto}",
+            "corner_error_mm": float(np.linalg.norm(p[:2] - q[:2]) * 1000),
+            "corner_error_3d_mm": float(np.linalg.norm(p - q) * 1000),
+            "creased_edges": len(creased),
+            "crease_line_edges": len(line),
+            "crease_on_line_fraction": len(on_line) / len(line) if line else 0.0,
+            "stray_creased_edges": len(creased) - len(on_line),
+            "crease_formed": bool(line) and len(on_line) >= 0.8 * len(line),
+            "sheet_drift_mm": float(
+                np.linalg.norm(x[:, :2].mean(0) - self.start_positions[:, :2].mean(0)) * 1000
+            ),
+            "sheet_yaw_deg": float(np.degrees(self.yaw)),
+            "sheet_offset_mm": [float(v * 1000) for v in self.offset],
+            "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
+        }
+
+    def _crease_line_edges(self, bring: str, onto: str) -> set[int]:
+        p, q = self.sheet.point(bring), self.sheet.point(onto)
+        mid, normal = (p + q) / 2, (p - q) / np.linalg.norm(p - q)
+        rest = self.rest_points[:, :2]
+        on = np.abs((rest - mid) @ normal) < 1e-4
+        edges = self.crease.edges
+        return {int(i) for i in self.crease.interior if on[edges[i, 0]] and on[edges[i, 1]]}
+
+    def close(self) -> None:
+        self._robot.close()
+
+
+def _rot2(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def _is_corner(sheet: SheetSpec, name: str) -> bool:
+    x, y = sheet.points[name]
+    w, h = sheet.size_mm
+    return x in (0.0, w) and y in (0.0, h)
+
+
+def _scene_xml(
+    params: OrigamiParams,
+    sheet: SheetSpec,
+    origin: np.ndarray,
+    yaw: float,
+    paper_mu: float,
+    table_mu: float,
+    corners: dict[str, int],
+) -> str:
+    robot_body, actuators, sensors = dual_arm.robot_parts()
+    w, h = params.camera_size_px
+    material = PaperMaterial(friction=paper_mu)
+    corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
+    return f"""<mujoco model="origami-table">
+  <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton"/>
+  <visual><global offwidth="{max(w, 640)}" offheight="{max(h, 480)}"/>
+    <quality shadowsize="0" offsamples="0"/></visual>
+  <asset>{sheet_assets(sheet)}</asset>
+  <worldbody>
+    <light pos="0 0 1.2" dir="0 0 -1" castshadow="false" diffuse="0.8 0.8 0.8"/>
+    <geom name="table" type="box" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 -0.01"
+      rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1"
+      solimp="0.9999 0.99999 0.001"/>
+    <camera name="{CAMERA}" pos="0 0 0.55" xyaxes="1 0 0 0 1 0" fovy="40"/>
+    {robot_body}
+    {sheet_body(sheet, origin, yaw, params.cells, material)}
+  </worldbody>
+  <equality>{pinch_equalities_xml(["m1", "m2"], corner_bodies)}</equality>
+  <actuator>{actuators}</actuator>
+  <sensor>{sensors}</sensor>
+</mujoco>"""
+
+
+def build(params: OrigamiParams, sheet: SheetSpec, seed: int) -> OrigamiWorld:
+    return OrigamiWorld(params, sheet, seed)
+
+
+WORLD = register_world(
+    WorldSpec(
+        name="origami-table",
+        robot="dual-arm",
+        params=OrigamiParams,
+        summary="dual-arm robot, a 15 cm sheet of paper that creases, overhead RGB-D camera",
+        build=build,
+    )
+)

@@ -1,0 +1,353 @@
+"""The MuJoCo backend of the dual-arm robot: PD and impedance at 1 kHz, IK, cameras.
+
+Cartesian fingertip targets become joint targets through damped Gauss-Newton IK of the
+finger's own joints; the arm's XYZ sliders follow the hand's active fingertips so that the
+fingers work near their rest posture. Impedance (eq. 3) shifts a fingertip along its axis at
+every control step, through the finger's Jacobian at its IK solution.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from paperhand.robots import dual_arm
+from paperhand.robots.ik import DampedGaussNewton, IkWeights
+from paperhand.robots.impedance import PositionImpedance
+from paperhand.robots.interface import (
+    CameraIntrinsics,
+    Frame,
+    HandArm,
+    ImpedanceSetpoint,
+    JointReference,
+    Pose,
+    RobotError,
+    RobotFault,
+)
+
+StepHook = Callable[[mujoco.MjData], None]
+GripHook = Callable[[str, bool], None]
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    name: str
+    width: int
+    height: int
+    depth_noise_m: float = 0.0
+    rgb_noise: float = 0.0
+
+
+class DualArmRobot(HandArm):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        cameras: Sequence[CameraSpec],
+        rng: np.random.Generator,
+        after_step: StepHook,
+        grip: GripHook,
+        decision_period_s: float = 0.01,
+    ) -> None:
+        self.model, self.data = model, data
+        self._after_step, self._grip = after_step, grip
+        self._rng = rng
+        self._decision = decision_period_s
+        self._cameras = {c.name: c for c in cameras}
+        self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+        self._groups = self._make_groups()
+        self._joint_ids = {
+            j: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in self.joint_names()
+        }
+        self._qpos = {j: model.jnt_qposadr[i] for j, i in self._joint_ids.items()}
+        self._dof = {j: model.jnt_dofadr[i] for j, i in self._joint_ids.items()}
+        self._actuator = {
+            j: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{j}_pd")
+            for j in self.joint_names()
+        }
+        self._references: dict[str, JointReference] = {}
+        self._home = dual_arm.home_positions()
+        for joint, value in self._home.items():
+            data.qpos[self._qpos[joint]] = value
+            data.ctrl[self._actuator[joint]] = value
+        mujoco.mj_forward(model, data)
+        self._tip_geom = {
+            f: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
+            for f in dual_arm.FINGERTIPS
+        }
+        self._tip_ids = np.array(list(self._tip_geom.values()))
+        self._tip_site = {
+            f: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, dual_arm.tip_site(f))
+            for f in dual_arm.FINGERTIPS
+        }
+        self._ik = {
+            f.name: DampedGaussNewton(model, dual_arm.tip_site(f.name),
+                                      dual_arm.finger_joint_names(f))
+            for arm in dual_arm.ARMS
+            for f in arm.fingers
+        }
+        self._rest_offset = {
+            f: data.site_xpos[self._tip_site[f]] - self._wrist_position(self._arm_of(f))
+            for f in dual_arm.FINGERTIPS
+        }
+        self._targets: dict[str, np.ndarray] = {}
+        self._finger_q: dict[str, np.ndarray] = {}
+        self._finger_jz: dict[str, np.ndarray] = {}
+        self._impedance: dict[str, tuple[ImpedanceSetpoint, PositionImpedance]] = {}
+        self._force_buffer = np.zeros(6)
+        self._forces: dict[str, np.ndarray] = {f: np.zeros(3) for f in dual_arm.FINGERTIPS}
+        self.ik_solves = 0
+
+    # Names ----------------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return "dual-arm"
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+    @property
+    def decision_period_s(self) -> float:
+        return self._decision
+
+    @property
+    def control_period_s(self) -> float:
+        return float(self.model.opt.timestep)
+
+    def _make_groups(self) -> dict[str, list[str]]:
+        groups: dict[str, list[str]] = {}
+        for arm in dual_arm.ARMS:
+            groups[f"{arm.name}_arm"] = dual_arm.slider_names(arm)
+            groups[f"{arm.name}_wrist"] = dual_arm.wrist_names(arm)
+            for finger in arm.fingers:
+                groups[finger.name] = dual_arm.finger_joint_names(finger)
+        return groups
+
+    def describe(self) -> Mapping[str, Sequence[str]]:
+        return {
+            "joints": self.joint_names(),
+            "groups": sorted(self._groups),
+            "fingertips": list(dual_arm.FINGERTIPS),
+            "cameras": sorted(self._cameras),
+        }
+
+    def joint_names(self, group: str | None = None) -> list[str]:
+        if group is None:
+            return [j for g in self._groups.values() for j in g]
+        if group not in self._groups:
+            raise RobotError(f"unknown joint group {group!r}; groups: {sorted(self._groups)}")
+        return list(self._groups[group])
+
+    # Joints ---------------------------------------------------------------------------
+    def joint_positions(self, group: str | None = None) -> np.ndarray:
+        return np.array([self.data.qpos[self._qpos[j]] for j in self.joint_names(group)])
+
+    def joint_velocities(self, group: str | None = None) -> np.ndarray:
+        return np.array([self.data.qvel[self._dof[j]] for j in self.joint_names(group)])
+
+    def joint_torques(self, group: str | None = None) -> np.ndarray:
+        return np.array(
+            [self.data.actuator_force[self._actuator[j]] for j in self.joint_names(group)]
+        )
+
+    def set_joint_targets(self, group: str, targets: np.ndarray) -> None:
+        names = self.joint_names(group)
+        if len(targets) != len(names):
+            raise RobotError(f"{group} has {len(names)} joints, got {len(targets)} targets")
+        for finger in [f for f in self._targets if f == group]:
+            del self._targets[finger]
+        self._references.pop(group, None)
+        for joint, value in zip(names, targets, strict=True):
+            self.data.ctrl[self._actuator[joint]] = value
+
+    def set_joint_reference(self, group: str, reference: JointReference) -> None:
+        self.joint_names(group)
+        self._references[group] = reference
+
+    # Fingertips -----------------------------------------------------------------------
+    def fingertip_pose(self, fingertip: str) -> Pose:
+        site = self._site(fingertip)
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, self.data.site_xmat[site])
+        return Pose(self.data.site_xpos[site].copy(), quat)
+
+    def fingertip_force(self, fingertip: str) -> np.ndarray:
+        self._site(fingertip)
+        return self._forces[fingertip].copy()
+
+    def set_fingertip_target(self, fingertip: str, position: np.ndarray) -> None:
+        self._site(fingertip)
+        self._targets[fingertip] = np.asarray(position, dtype=float).copy()
+        self._solve_hand(self._arm_of(fingertip))
+
+    def release_fingertip(self, fingertip: str) -> None:
+        """Stop Cartesian control of a fingertip: it returns to its rest posture."""
+        self._targets.pop(fingertip, None)
+        self._impedance.pop(fingertip, None)
+        finger = self._finger(fingertip)
+        rest = np.radians(finger.rest_deg)
+        self._finger_q[fingertip] = rest
+        self._finger_jz.pop(fingertip, None)
+        for joint, value in zip(dual_arm.finger_joint_names(finger), rest, strict=True):
+            self.data.ctrl[self._actuator[joint]] = value
+        self._solve_hand(self._arm_of(fingertip))
+
+    def set_impedance(self, fingertip: str, setpoint: ImpedanceSetpoint | None) -> None:
+        self._site(fingertip)
+        if setpoint is None:
+            self._impedance.pop(fingertip, None)
+            return
+        if fingertip not in self._targets:
+            raise RobotError(f"impedance on {fingertip} needs a fingertip target first")
+        law = PositionImpedance(
+            setpoint.target_force_n, setpoint.mass, setpoint.damping, setpoint.stiffness,
+            self.control_period_s,
+        )
+        self._impedance[fingertip] = (setpoint, law)
+
+    def impedance_offset_m(self, fingertip: str) -> float:
+        entry = self._impedance.get(fingertip)
+        return entry[1].offset_m if entry else 0.0
+
+    def set_grip(self, fingertip: str, closed: bool) -> None:
+        """Close or open the pinch of a fingertip (nail against pad) on whatever it presses."""
+        self._site(fingertip)
+        self._grip(fingertip, closed)
+
+    # Cameras --------------------------------------------------------------------------
+    def camera_intrinsics(self, camera: str) -> CameraIntrinsics:
+        spec = self._camera(camera)
+        cam = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        fy = 0.5 * spec.height / np.tan(np.radians(self.model.cam_fovy[cam]) / 2)
+        rotation = self.data.cam_xmat[cam].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, rotation.ravel())
+        pose = Pose(self.data.cam_xpos[cam].copy(), quat)
+        return CameraIntrinsics(spec.width, spec.height, fy, fy, spec.width / 2, spec.height / 2,
+                                pose)
+
+    def camera_frame(self, camera: str) -> Frame:
+        spec = self._camera(camera)
+        renderer = self._renderer(spec)
+        renderer.update_scene(self.data, camera)
+        renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+        rgb = renderer.render().copy()
+        renderer.enable_depth_rendering()
+        renderer.update_scene(self.data, camera)
+        depth = renderer.render().astype(np.float32)
+        renderer.disable_depth_rendering()
+        if spec.rgb_noise > 0:
+            noise = self._rng.normal(0.0, spec.rgb_noise, rgb.shape)
+            rgb = np.clip(rgb + noise, 0, 255).astype(np.uint8)
+        if spec.depth_noise_m > 0:
+            depth = depth + self._rng.normal(0.0, spec.depth_noise_m, depth.shape).astype(
+                np.float32
+            )
+        return Frame(camera, self.time_s, rgb, self.camera_intrinsics(camera), depth)
+
+    # Time -----------------------------------------------------------------------------
+    def advance(self) -> None:
+        steps = max(1, round(self._decision / self.control_period_s))
+        for _ in range(steps):
+            self._control_step()
+            mujoco.mj_step(self.model, self.data)
+            self._measure_forces()
+            self._after_step(self.data)
+            if not np.isfinite(self.data.qpos).all() or self.data.warning[
+                mujoco.mjtWarning.mjWARN_BADQACC
+            ].number:
+                raise RobotFault("simulation diverged", self.time_s)
+
+    def close(self) -> None:
+        for renderer in self._renderers.values():
+            renderer.close()
+        self._renderers.clear()
+
+    # Internals ------------------------------------------------------------------------
+    def _control_step(self) -> None:
+        t = self.time_s
+        for group, reference in self._references.items():
+            for joint, value in zip(self._groups[group], reference(t), strict=True):
+                self.data.ctrl[self._actuator[joint]] = value
+        for fingertip, (setpoint, law) in self._impedance.items():
+            axis = np.asarray(setpoint.axis, dtype=float)
+            offset = law.update(float(self._forces[fingertip] @ axis))
+            q = self._finger_q[fingertip] + self._finger_jz[fingertip] @ (axis * offset)
+            finger = self._finger(fingertip)
+            for joint, value in zip(dual_arm.finger_joint_names(finger), q, strict=True):
+                self.data.ctrl[self._actuator[joint]] = value
+
+    def _measure_forces(self) -> None:
+        for force in self._forces.values():
+            force[:] = 0.0
+        by_geom = {g: f for f, g in self._tip_geom.items()}
+        geoms = self.data.contact.geom[: self.data.ncon]
+        for i in np.flatnonzero(np.isin(geoms, self._tip_ids).any(axis=1)):
+            contact = self.data.contact[i]
+            for side in (0, 1):
+                fingertip = by_geom.get(int(contact.geom[side]))
+                if fingertip is None:
+                    continue
+                mujoco.mj_contactForce(self.model, self.data, i, self._force_buffer)
+                frame = contact.frame.reshape(3, 3)
+                world = frame.T @ self._force_buffer[:3]
+                self._forces[fingertip] += -world if side == 0 else world
+
+    def _solve_hand(self, arm: dual_arm.Arm) -> None:
+        active = [f.name for f in arm.fingers if f.name in self._targets]
+        sliders = dual_arm.slider_names(arm)
+        if active:
+            wrist = np.mean([self._targets[f] - self._rest_offset[f] for f in active], axis=0)
+            for joint, value in zip(sliders, wrist, strict=True):
+                self.data.ctrl[self._actuator[joint]] = value
+        qpos = self.data.qpos.copy()
+        for joint in self.joint_names():
+            qpos[self._qpos[joint]] = self.data.ctrl[self._actuator[joint]]
+        for fingertip in active:
+            finger = self._finger(fingertip)
+            self._finger_q.setdefault(fingertip, np.radians(finger.rest_deg))
+            solver = self._ik[fingertip]
+            qpos[solver.qpos_index] = self._finger_q[fingertip]
+            result = solver.solve(qpos, self._targets[fingertip], weights=IkWeights())
+            self.ik_solves += 1
+            self._finger_q[fingertip] = result.q
+            self._finger_jz[fingertip] = np.linalg.pinv(result.jacobian)
+            impedance = self._impedance.get(fingertip)
+            offset = impedance[1].offset_m if impedance else 0.0
+            axis = np.asarray(impedance[0].axis) if impedance else np.zeros(3)
+            q = result.q + self._finger_jz[fingertip] @ (axis * offset)
+            for joint, value in zip(dual_arm.finger_joint_names(finger), q, strict=True):
+                self.data.ctrl[self._actuator[joint]] = value
+
+    def _wrist_position(self, arm: dual_arm.Arm) -> np.ndarray:
+        return np.array([self.data.qpos[self._qpos[j]] for j in dual_arm.slider_names(arm)])
+
+    def _arm_of(self, fingertip: str) -> dual_arm.Arm:
+        for arm in dual_arm.ARMS:
+            if any(f.name == fingertip for f in arm.fingers):
+                return arm
+        raise RobotError(f"unknown fingertip {fingertip!r}; fingertips: {dual_arm.FINGERTIPS}")
+
+    def _finger(self, fingertip: str) -> dual_arm.Finger:
+        arm = self._arm_of(fingertip)
+        return next(f for f in arm.fingers if f.name == fingertip)
+
+    def _site(self, fingertip: str) -> int:
+        if fingertip not in self._tip_site:
+            raise RobotError(f"unknown fingertip {fingertip!r}; fingertips: {dual_arm.FINGERTIPS}")
+        return self._tip_site[fingertip]
+
+    def _camera(self, camera: str) -> CameraSpec:
+        if camera not in self._cameras:
+            raise RobotError(f"unknown camera {camera!r}; cameras: {sorted(self._cameras)}")
+        return self._cameras[camera]
+
+    def _renderer(self, spec: CameraSpec) -> mujoco.Renderer:
+        key = (spec.width, spec.height)
+        if key not in self._renderers:
+            self._renderers[key] = mujoco.Renderer(self.model, spec.height, spec.width)
+        return self._renderers[key]
