@@ -49,14 +49,14 @@ class CardStackParams(Params):
     lean_deg: float = Field(20.0, ge=0.0, le=30.0, description="back onto the wall")
     stagger_mm: float = Field(1.5, gt=0.0, le=5.0, description="card i+1 behind card i")
     floor_overhang_mm: float = Field(
-        26.0, ge=10.0, le=200.0, description="floor past the leading edge; beyond it, the bin"
+        22.0, ge=10.0, le=200.0, description="floor past the leading edge; beyond it, the bin"
     )
     truth_x_thd_mm: float = Field(
         12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"
     )
     timestep_s: float = Field(0.0005, gt=0.0, le=0.002)
-    camera_width_px: int = Field(256, ge=32, le=1280)
-    camera_height_px: int = Field(40, ge=8, le=960)
+    camera_width_px: int = Field(200, ge=32, le=1280)
+    camera_height_px: int = Field(24, ge=8, le=960)
     camera_distance_mm: float = Field(80.0, gt=20.0)
     camera_view_mm: float = Field(110.0, gt=10.0, description="width seen on the cards")
     camera_axis_x_mm: float = Field(45.0, description="optical axis, past the rest rear edge")

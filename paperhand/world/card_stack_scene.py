@@ -19,6 +19,8 @@ from paperhand.robots import senoo_hand
 CARD_CONTYPE = 'contype="2" conaffinity="1"'
 CASE_CONTYPE = 'contype="1" conaffinity="2"'
 UPPER_WALL_FROM_Z = 0.032
+DAMPRATIO = 1.0
+"""Contact damping ratio (solref's second number)."""
 
 
 @dataclass(frozen=True)
@@ -155,7 +157,7 @@ def _pairs(frictions: np.ndarray, solref: float) -> str:
     pairs += [(i, i + 2, mean) for i in range(len(frictions) - 1)]
     return "\n".join(
         f'    <pair geom1="card{i}" geom2="card{j}" condim="3" '
-        f'friction="{mu:.6g} {mu:.6g} 0.005 0.0001 0.0001" solref="{solref:.6g} 1"/>'
+        f'friction="{mu:.6g} {mu:.6g} 0.005 0.0001 0.0001" solref="{solref:.6g} {DAMPRATIO}"/>'
         for i, j, mu in pairs
     )
 
@@ -211,7 +213,7 @@ def scene_xml(
     <headlight ambient="0.6 0.6 0.6" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
   </visual>
   <default>
-    <geom solref="{2 * timestep:.6g} 1"/>
+    <geom solref="{2 * timestep:.6g} {DAMPRATIO}"/>
     <joint damping="0.002" armature="5e-5"/>
   </default>
   <worldbody>

@@ -47,19 +47,48 @@ class StackTruth:
         through = inside & (offsets < self.wall_offset - 0.003) & (centre[:, 2] > 0.0)
         if through.any():
             return f"card {int(np.argmax(through))} tunnelled through the case wall"
+        crossed = self._crossed(data, rear, lead, inside)
+        if crossed:
+            return crossed
         if inside.any():
-            stack_lead = lead[inside].max()
             for i in np.flatnonzero(inside):
                 others = inside.copy()
                 others[i] = False
                 edge = lead[others].max() if others.any() else -np.inf
                 if rear[i] > edge + 5e-4 or centre[i, 2] < -0.01:
                     self.out_at[int(i)] = float(data.time)
-            del stack_lead
         inside = np.array([i not in self.out_at for i in range(self.g.count)])
         past = int(np.count_nonzero(inside & (rear > self.x_thd)))
         self.max_past_thd = max(self.max_past_thd, past)
         return None
+
+    def _crossed(
+        self, data: mujoco.MjData, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray
+    ) -> str | None:
+        """A card wholly in front of one it started behind, where both overlap: it tunnelled.
+
+        (Touching cards sit one thickness apart; soft contacts let them sink up to ~0.3 mm
+        into each other, so only a full swap counts.)"""
+        centre = data.xpos[self.bodies]
+        normal = data.xmat[self.bodies].reshape(-1, 3, 3)[:, :, 1]
+        for gap in (1, 2):
+            for i in range(self.g.count - gap):
+                j = i + gap
+                if not (inside[i] and inside[j]):
+                    continue
+                low, high = max(rear[i], rear[j]), min(lead[i], lead[j])
+                if high - low < 0.01:
+                    continue
+                probe = 0.5 * (low + high) * self.g.d + np.array([0.0, 0.0, 0.5 * self.g.height])
+                depth_i = self._plane_n(probe, centre[i], normal[i])
+                depth_j = self._plane_n(probe, centre[j], normal[j])
+                if depth_j > depth_i + self.g.thickness:
+                    return f"card {j} tunnelled through card {i}"
+        return None
+
+    def _plane_n(self, probe: np.ndarray, centre: np.ndarray, normal: np.ndarray) -> float:
+        """Where a card's plane crosses the line through ``probe`` along n."""
+        return float((centre - probe) @ normal / (self.g.n @ normal))
 
     def bundles(self) -> list[list[int]]:
         events = sorted(self.out_at.items(), key=lambda kv: kv[1])

@@ -1,0 +1,102 @@
+"""Where the wall time of a sheet-separation episode goes.
+
+Runs one episode of a shipped separation task on one core and reports the real-time factor
+(simulated s per wall s), the share of wall time in the behaviour tree (ticks, less the
+camera and OpenCV work done inside conditions), rendering, OpenCV and physics, and the frame
+rate of the vision condition (frames per second of rendering + counting).
+
+    python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+import py_trees
+
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+from paperhand.behaviours.context import RunContext
+from paperhand.perception import marker_count
+from paperhand.session import load
+from paperhand.tasks.compiler import compile_task
+from paperhand.world.catalog import worlds
+
+
+def _timed_counting() -> dict[str, float]:
+    """Wrap the OpenCV counting so that its wall time is summed (benchmark only)."""
+    spent = {"opencv": 0.0, "counts": 0}
+    original = marker_count.strips_past
+
+    def strips_past(*args, **kwargs):
+        began = time.perf_counter()
+        try:
+            return original(*args, **kwargs)
+        finally:
+            spent["opencv"] += time.perf_counter() - began
+            spent["counts"] += 1
+
+    marker_count.strips_past = strips_past
+    return spent
+
+
+def run(task: str, seed: int, sim_s: float) -> dict[str, float]:
+    spent = _timed_counting()
+    graph = load(task, {})
+    world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
+    tree = compile_task(graph)
+    context = RunContext(robot=world.robot, sheet=graph.sheet, rng=np.random.default_rng(seed))
+    robot = world.robot
+    tree.setup(context=context)
+    tick_s = 0.0
+    began = time.perf_counter()
+    while robot.time_s < min(sim_s, graph.timeout_s):
+        t0 = time.perf_counter()
+        tree.tick()
+        tick_s += time.perf_counter() - t0
+        if tree.root.status != py_trees.common.Status.RUNNING:
+            break
+        robot.advance()
+    wall = time.perf_counter() - began
+    rendering, physics = robot.wall_s["rendering"], robot.wall_s["physics"]
+    opencv = spent["opencv"]
+    tree_only = tick_s - rendering - opencv
+    metrics = world.metrics()
+    world.close()
+    vision_s = rendering + opencv
+    return {
+        "sim_s": round(robot.time_s, 3),
+        "wall_s": round(wall, 3),
+        "real_time_factor": round(robot.time_s / wall, 3),
+        "share_tree": round(tree_only / wall, 3),
+        "share_rendering": round(rendering / wall, 3),
+        "share_opencv": round(opencv / wall, 3),
+        "share_physics": round(physics / wall, 3),
+        "share_other": round(1 - (tick_s + physics) / wall, 3),
+        "frames": robot.frames_rendered,
+        "vision_fps": round(robot.frames_rendered / vision_s, 1) if vision_s else 0.0,
+        "render_ms_per_frame": round(1000 * rendering / max(1, robot.frames_rendered), 3),
+        "opencv_ms_per_count": round(1000 * opencv / max(1, spent["counts"]), 3),
+        "sheets_separated": metrics["sheets_separated"],
+        "double_feeds": metrics["double_feeds"],
+        "status": str(tree.root.status),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", default="paperhand/tasks/library/sheet_separation.yaml")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--sim-s", type=float, default=20.0)
+    args = parser.parse_args()
+    report = run(args.task, args.seed, args.sim_s)
+    width = max(len(k) for k in report)
+    for key, value in report.items():
+        print(f"{key:<{width}}  {value}")
+    print(json.dumps(report))
+
+
+if __name__ == "__main__":
+    main()

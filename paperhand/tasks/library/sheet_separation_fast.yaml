@@ -1,0 +1,53 @@
+schema: paperhand/task@1
+name: sheet-separation-fast
+description: >
+  The faster strategy Senoo et al. propose in §6.2: overlap is judged earlier, closer to the
+  stack (a smaller x_thd), and the stroke parameters switch with the overlap state: while a
+  single sheet leads, the feed finger makes long strokes (a larger IP amplitude, raised
+  offset so it presses as deep); on overlap it stops on the next stroke boundary and the
+  return finger strokes back at once. Written only with the task language.
+robot: senoo-hand
+params:
+  sheets: {type: integer, default: 7}
+  mu0: {type: number, default: 0.35}
+  mu_spread: {type: number, default: 0.1}
+  x_thd_mm: {type: number, default: 9.0}
+  fast_omega_rad_s: {type: number, default: 37.699}
+world:
+  name: card-stack
+  with:
+    friction_mu0: "${mu0}"
+    friction_spread: "${mu_spread}"
+    friction_distribution: uniform
+    truth_x_thd_mm: "${x_thd_mm}"
+stack:
+  size_mm: [91, 55]
+  count: 20
+  thickness_mm: 0.2
+  mass_g: 1.5
+steps:
+  - name: separate sheets
+    repeat:
+      - name: one sheet
+        repeat:
+          - fallback:
+              - name: fast strokes while one sheet at most is past x_thd
+                guard:
+                  all:
+                    - {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
+                    - {not: top_sheet_separated}
+                steps:
+                  - do: feed
+                    with: {strokes: 1000, omega_rad_s: "${fast_omega_rad_s}"}
+              - check: top_sheet_separated
+              - name: return until one remains
+                repeat:
+                  - do: return
+                    with: {omega_rad_s: "${fast_omega_rad_s}"}
+                until: {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
+                max_iterations: 200
+        until: top_sheet_separated
+        max_iterations: 200
+    until: {sheets_separated: {at_least: "${sheets}"}}
+    max_iterations: 100
+timeout_s: 60
