@@ -19,10 +19,12 @@ def test_live_view_shows_statuses_time_and_the_running_primitive():
     assert "running: stroke" in text and "real-time factor" in text
     assert "✘ blocked" in text and "stroke blocked by the case" in text
     assert "sample: SUCCESS" in text
+    final = text[text.rfind("sample   t ="):]
+    assert "✔ task" in final and "running: -" in final
     assert view.redraws > 10
 
 
 def test_live_view_redraws_at_most_at_its_rate():
     view = LiveView(Console(file=io.StringIO(), force_terminal=True), redraw_hz=0.001)
     run(sample_tree(), ScriptedHand(), [view])
-    assert view.redraws == 1
+    assert view.redraws == 2  # the first tick's view and the final one

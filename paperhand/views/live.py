@@ -57,7 +57,7 @@ class LiveView:
         self.min_interval_s = 1.0 / redraw_hz
         self.redraws = 0
         self._live: Live | None = None
-        self._last_view: Group | None = None
+        self._last_view = Group()
 
     def started(self, tree: py_trees.trees.BehaviourTree, context: RunContext, task: str) -> None:
         self._task = task
@@ -67,23 +67,23 @@ class LiveView:
         self._last_redraw = -float("inf")
         self._live = Live(console=self.console, auto_refresh=False, transient=False)
         self._live.start()
+        self._watched = (tree, context)
         self._redraw(tree, context)
 
     def ticked(self, tree: py_trees.trees.BehaviourTree, context: RunContext) -> None:
         self._ticks += 1
+        self._watched = (tree, context)
         if time.perf_counter() - self._last_redraw >= self.min_interval_s:
             self._redraw(tree, context)
 
     def finished(self, result: dict[str, Any]) -> None:
         if self._live is None:
             return
-        status = result.get("status", "")
-        reason = result.get("reason", "")
-        if self._last_view is not None:
-            line = Text(f"{self._task}: {status}", style="bold")
-            if reason:
-                line.append(f"  {reason}", style="red")
-            self._live.update(Group(self._last_view, line), refresh=True)
+        self._redraw(*self._watched)
+        line = Text(f"{self._task}: {result.get('status', '')}", style="bold")
+        if result.get("reason"):
+            line.append(f"  {result['reason']}", style="red")
+        self._live.update(Group(self._last_view, line), refresh=True)
         self._live.stop()
         self._live = None
 
