@@ -116,3 +116,19 @@ def test_events_after_the_last_tick_go_with_it(tmp_path):
     last = trace.events[-1]
     assert (last.kind, last.node_id, last.tick) == ("stopped", "0.0", 9)
     assert last.time_s == pytest.approx(trace.times[-1])
+
+
+def test_a_time_window_of_a_trace_is_a_trace(traced):
+    trace = read_trace(traced[0])
+    window = trace.between(0.1, 0.3)
+    first = int(np.argmax(trace.times >= 0.1 - 1e-9))
+    assert window.times[0] == pytest.approx(0.1) and window.times[-1] == pytest.approx(0.3)
+    assert window.ticks == 21
+    assert window.status_at(0) == trace.status_at(first)
+    assert window.status_at(window.ticks - 1) == trace.status_at(first + window.ticks - 1)
+    sliced = trace.signal("sheets_in_view")[first:first + window.ticks]
+    assert np.array_equal(window.signal("sheets_in_view"), sliced)
+    assert "corner_distance_mm" not in window.signal_names
+    assert all(0 <= event.tick < window.ticks for event in window.events)
+    assert window.frames["top"][0].tick == 0
+    assert np.array_equal(window.fingertip("feed")[0], trace.fingertip("feed")[0][first:][:21])

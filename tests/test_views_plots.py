@@ -23,3 +23,10 @@ def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):
 def test_a_truncated_run_still_plots(tmp_path):
     run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)], stop_after=5)
     assert len(plot_run(tmp_path, tmp_path / "figs")) >= 3
+
+
+def test_plots_of_a_time_window(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)])
+    paths = plot_run(tmp_path, tmp_path / "window", window_s=(0.0, 0.2))
+    assert "corner_distance.png" not in {path.name for path in paths}
+    assert len(paths) == 4

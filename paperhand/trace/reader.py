@@ -9,7 +9,7 @@ from __future__ import annotations
 import bisect
 import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -106,6 +106,39 @@ class Trace:
     @property
     def signal_names(self) -> list[str]:
         return sorted(self.signal_changes)
+
+    def between(self, start_s: float, end_s: float) -> Trace:
+        """The ticks with ``start_s <= t <= end_s``, renumbered from 0, as a trace of its own."""
+        first = int(np.searchsorted(self.times, start_s, side="left"))
+        stop = int(np.searchsorted(self.times, end_s, side="right"))
+
+        def rebased(changes: dict[str, list[tuple[int, Any]]], default: Any) -> dict:
+            """Change lists of the window: the value held at its first tick, then changes."""
+            out = {}
+            for key, values in changes.items():
+                if values and values[0][0] < stop:
+                    inside = [(tick - first, v) for tick, v in values if first < tick < stop]
+                    out[key] = [(0, _value_at(values, first, default)), *inside]
+            return out
+
+        return Trace(
+            directory=self.directory,
+            header=self.header,
+            times=self.times[first:stop],
+            status_changes=rebased(self.status_changes, "INVALID"),
+            feedback_changes=rebased(self.feedback_changes, ""),
+            signal_changes=rebased(self.signal_changes, None),
+            events=[replace(e, tick=e.tick - first) for e in self.events
+                    if first <= e.tick < stop],
+            frames={camera: [replace(f, tick=f.tick - first) for f in refs
+                             if first <= f.tick < stop] for camera, refs in self.frames.items()},
+            joint_positions=self.joint_positions[first:stop],
+            joint_torques=self.joint_torques[first:stop],
+            fingertip_positions=self.fingertip_positions[first:stop],
+            fingertip_forces=self.fingertip_forces[first:stop],
+            result=self.result,
+            skipped_lines=self.skipped_lines,
+        )
 
     def fingertip(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Positions (ticks x 3, m) and forces (ticks x 3, N) of one fingertip."""

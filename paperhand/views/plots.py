@@ -141,10 +141,16 @@ FIGURES: dict[str, Callable[[Trace], Figure | None]] = {
 
 
 def plot_run(run_dir: str | os.PathLike[str],
-             out_dir: str | os.PathLike[str] | None = None) -> list[Path]:
-    """Draw the figures of a traced run into ``out_dir`` (default ``RUN_DIR/plots``)."""
+             out_dir: str | os.PathLike[str] | None = None,
+             window_s: tuple[float, float] | None = None) -> list[Path]:
+    """Draw the figures of a traced run into ``out_dir`` (default ``RUN_DIR/plots``).
+
+    ``window_s=(9, 13)`` draws only that stretch of robot time (Senoo Fig. 11 shows 9–13 s).
+    """
     trace = read_trace(run_dir)
     target = Path(out_dir) if out_dir is not None else trace.directory / "plots"
+    if window_s is not None:
+        trace = trace.between(*window_s)
     target.mkdir(parents=True, exist_ok=True)
     written = []
     if trace.ticks < 2:
