@@ -24,7 +24,7 @@ CHROMIUM = next((shutil.which(name) for name in ("chromium", "chromium-browser")
 
 
 def _dump_dom(url: str, profile: str) -> str:
-    command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+    command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
                "--disable-background-networking", "--disable-component-update", "--disable-sync",
                "--no-first-run", f"--user-data-dir={profile}", "--dump-dom", url]
     done = subprocess.run(command, capture_output=True, text=True, timeout=60, check=True)
