@@ -1,9 +1,9 @@
 """The HTML replay: one self-contained page (no network) to step through a traced run.
 
 The page (``replay_page.html``) draws the tree coloured by status at the selected tick, the
-camera frames (inlined as downsampled base64 JPEG), the event log and the signals. Opened with
-``#selftest`` in the URL it moves its own slider and writes what changed into the DOM, which
-is how the browser test checks it.
+camera frames (inlined as downsampled base64 JPEG), the event log and the signals. ``#t=12.5``
+in the URL opens it at that robot time. Opened with ``#selftest`` it moves its own slider and
+writes what changed into the DOM, which is how the browser test checks it.
 """
 
 from __future__ import annotations
