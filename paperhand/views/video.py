@@ -13,6 +13,7 @@ import numpy as np
 import py_trees
 
 from paperhand.behaviours.context import RunContext
+from paperhand.robots.interface import RobotError
 from paperhand.views.active import active_primitives
 
 MIN_WIDTH = 480
@@ -40,7 +41,8 @@ class VideoWriter:
     """Run observer writing an mp4 (MPEG-4 Part 2, ``mp4v``) of ``camera`` at ``fps``.
 
     One frame is rendered every ``1 / fps`` seconds of robot time, so the video plays at
-    real speed whatever the tick rate. ``camera=None`` takes the robot's first camera.
+    real speed whatever the tick rate. ``camera=None`` takes the robot's first camera; an
+    unknown camera raises :class:`RobotError` in ``started`` (the run ends with ERROR).
     """
 
     def __init__(self, path: str | os.PathLike[str], camera: str | None = None,
@@ -55,10 +57,10 @@ class VideoWriter:
         cameras = list(context.robot.describe().get("cameras", ()))
         if self.camera is None:
             if not cameras:
-                raise ValueError(f"robot {context.robot.name!r} has no camera to film with")
+                raise RobotError(f"robot {context.robot.name!r} has no camera to film with")
             self.camera = cameras[0]
         elif self.camera not in cameras:
-            raise ValueError(f"no camera {self.camera!r} on {context.robot.name!r}; "
+            raise RobotError(f"no camera {self.camera!r} on {context.robot.name!r}; "
                              f"cameras: {', '.join(cameras) or 'none'}")
         self._task = task
         self._next_index = 0
