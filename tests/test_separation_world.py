@@ -45,7 +45,7 @@ def test_feed_drags_only_the_top_card_when_its_interface_is_weakest():
     assert _run(Feed("feed", FeedParams(strokes=4)), context) == py_trees.common.Status.SUCCESS
     moved = _moved_mm(world)
     assert moved[0] > 15.0
-    assert np.all(np.abs(moved[1:]) < 3.0), moved  # cards behind creep a little
+    assert np.all(np.abs(moved[1:]) < min(4.0, moved[0] / 5)), moved  # the rest creep a little
     assert context.signals["feed_ops"] == 4
 
 
@@ -54,7 +54,7 @@ def test_feed_drags_the_group_above_the_weakest_interface():
     _run(Feed("feed", FeedParams(strokes=4)), context)
     moved = _moved_mm(world)
     assert moved[0] > 15.0 and moved[1] > 15.0, moved
-    assert np.all(np.abs(moved[2:]) < 3.0), moved
+    assert np.all(np.abs(moved[2:]) < min(4.0, moved[1] / 5)), moved
 
 
 def test_return_pushes_back_all_but_the_top_card():

@@ -54,7 +54,7 @@ class CardStackParams(Params):
     truth_x_thd_mm: float = Field(
         12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"
     )
-    timestep_s: float = Field(0.0005, gt=0.0, le=0.002)
+    timestep_s: float = Field(0.00025, gt=0.0, le=0.002, description="0.5 ms lets cards swap")
     camera_width_px: int = Field(200, ge=32, le=1280)
     camera_height_px: int = Field(24, ge=8, le=960)
     camera_distance_mm: float = Field(80.0, gt=20.0)

@@ -19,7 +19,7 @@ from paperhand.robots import senoo_hand
 CARD_CONTYPE = 'contype="2" conaffinity="1"'
 CASE_CONTYPE = 'contype="1" conaffinity="2"'
 UPPER_WALL_FROM_Z = 0.032
-DAMPRATIO = 1.0
+DAMPRATIO = 3.0
 """Contact damping ratio (solref's second number)."""
 
 
