@@ -197,6 +197,8 @@ class CardStackWorld(SimWorld):
     def metrics(self) -> dict[str, Any]:
         out = self.truth.metrics(self.data)
         out["sim_time_s"] = float(self.data.time)
+        singles = out["sheets_separated"]
+        out["seconds_per_sheet"] = round(out["sim_time_s"] / singles, 3) if singles else None
         out["frictions"] = [round(float(m), 4) for m in self.frictions]
         out["camera_frames"] = self._robot.frames_rendered
         out["wall_physics_s"] = round(self._robot.wall_s["physics"], 3)
