@@ -32,6 +32,7 @@ def test_defaults_are_table_1():
         {"omega_rad_s": -3.0},
         {"strokes": 0},
         {"ip_amplitude_rad": -0.1},
+        {"return_rest_rad": (-0.4, 2.5)},
     ],
 )
 def test_meaningless_strokes_are_refused(bad):

@@ -46,10 +46,3 @@ def test_stop_at_next_boundary_finishes_the_current_stroke():
     end = stroke.stop_at_next_boundary(0.6)
     assert end == pytest.approx(0.75)
     assert stroke.finished(0.75) and not stroke.finished(0.74)
-
-
-def test_reversed_path_runs_backwards():
-    s = _sinusoid(boundary=0.7)
-    r = s.reversed()
-    for t in (0.01, 0.05, 0.2):
-        assert r.at(t) == pytest.approx(s.at(-t))

@@ -34,12 +34,6 @@ class Sinusoid:
         angle = self.omega * elapsed_s + self.phase + self.boundary_rad
         return self.amplitude * np.sin(angle) + self.offset
 
-    def reversed(self) -> Sinusoid:
-        """The same closed path traversed backwards: φ → π − φ, boundary → −boundary."""
-        return Sinusoid(
-            self.amplitude, self.offset, math.pi - self.phase, self.omega, -self.boundary_rad
-        )
-
     @property
     def boundary_posture(self) -> np.ndarray:
         return self.at(0.0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from paperhand.robots import senoo_hand
@@ -79,8 +80,6 @@ class StackGeometry:
 
     def frame_quat(self) -> np.ndarray:
         """Quaternion (w, x, y, z) of the card frame: x along d, y along normal, z along up."""
-        import mujoco
-
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, np.column_stack([self.d, self.normal, self.up]).ravel())
         return quat

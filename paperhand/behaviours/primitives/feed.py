@@ -4,26 +4,30 @@ from __future__ import annotations
 
 import numpy as np
 from py_trees.common import Status
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from paperhand.behaviours import finger_strokes
 from paperhand.behaviours.base import Primitive
 from paperhand.behaviours.registry import primitive
-from paperhand.behaviours.stroke_params import FeedStroke, ReturnStroke
+from paperhand.behaviours.stroke_params import FeedStroke
+from paperhand.robots.senoo_hand import stroke_within_limits
 
 FEED = "feed_finger"
 RETURN = "return_finger"
 
 
 class FeedParams(FeedStroke):
-    pinch: bool = Field(
-        False,
-        description="the return finger presses the protruding sheets from behind and strokes "
-        "with the feed finger (its Table 1 path run backwards): a two-finger pinch-pull",
-    )
     return_rest_rad: tuple[float, float] = Field(
         (-0.40, 1.40), description="(MP, IP) where the return finger waits, clear of the sheets"
     )
+
+    @model_validator(mode="after")
+    def _rest_within_limits(self) -> FeedParams:
+        for joint, angle in zip(("return_mp", "return_ip"), self.return_rest_rad, strict=True):
+            ok, message = stroke_within_limits(joint, angle, 0.0)
+            if not ok:
+                raise ValueError(message.replace("would sweep", "would rest at"))
+        return self
 
 
 @primitive("feed", FeedParams, robots=("senoo-hand",), label=lambda p: f"{p.strokes}")
@@ -38,25 +42,17 @@ class Feed(Primitive[FeedParams]):
         self.stroke = finger_strokes.start(
             ctx, FEED, p.sinusoid(), self.now, p.strokes, p.approach_s
         )
-        if p.pinch:
-            partner = ReturnStroke().sinusoid().reversed()
-            finger_strokes.start(ctx, RETURN, partner, self.now, None, p.approach_s)
-        else:
-            finger_strokes.hold(ctx, RETURN, np.array(p.return_rest_rad), self.now, p.approach_s)
+        finger_strokes.hold(ctx, RETURN, np.array(p.return_rest_rad), self.now, p.approach_s)
 
     def step(self) -> Status:
         self._count()
         if self.stroke.finished(self.now):
-            if self.params.pinch:
-                finger_strokes.stop(self.context, RETURN, self.now)
             return self.succeed(f"{self.params.strokes} stroke(s)")
         return Status.RUNNING
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and hasattr(self, "stroke"):
             finger_strokes.stop(self.context, FEED, self.now)
-            if self.params.pinch:
-                finger_strokes.stop(self.context, RETURN, self.now)
             self._count()
 
     def _count(self) -> None:
