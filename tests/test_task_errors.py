@@ -270,3 +270,24 @@ def test_macro_may_not_shadow_a_primitive(write, load):
     found = errors_of(load, path)
     assert any(f"{path}:10:3: error: macro 't_work' has the name of a registered primitive" in e
                for e in found)
+
+
+def test_a_value_with_its_unit_gets_a_fix(write, load):
+    path = write("""\
+        steps:
+          - do: t_work
+            with: {duration_s: 2 s}
+        """)
+    assert "write the number alone, e.g. duration_s: 2" in only(load, path)
+
+
+def test_a_bad_decoration_does_not_hide_errors_in_the_step(write, load):
+    path = write("""\
+        steps:
+          - do: t_touch
+            with: {points: [C, E]}
+            retry: -1
+        """)
+    found = errors_of(load, path)
+    assert any(":12:12: error: 'do' node: retry:" in e for e in found)
+    assert any("unknown point 'E'" in e for e in found)

@@ -22,12 +22,13 @@ from paperhand.tasks.schema import (
     ParallelNode,
     SelectorNode,
 )
-from paperhand.tasks.substitute import Bound, substitute
+from paperhand.tasks.substitute import Bound, new_map, substitute
 from paperhand.tasks.typed_values import type_error
 from paperhand.tasks.validation import validate
 
 Report = Callable[[Diagnostic], None]
 _FORM_LIST = ", ".join(NODE_FORMS)
+_DECORATIONS = ("name", "expect", "retry", "timeout_s", "fallback")
 
 
 @dataclass(frozen=True)
@@ -89,13 +90,22 @@ class NodeExpander:
             ))
             return None
         model = validate(NODE_FORMS[form], raw, f"'{form}' node", self.report, mark=mark)
-        if model is None:
-            return None
         value_mark = raw.value_marks.get(form, mark)
+        if model is None:
+            self._check_core(form, raw, value_mark, scope)
+            return None
         built = self._build(form, model, raw, value_mark, scope)
         if built is None:
             return None
         return self._decorate(built, model, raw, scope)
+
+    def _check_core(self, form: str, raw: Any, mark: Mark, scope: Scope) -> None:
+        """After a node's own keys failed, still check what it runs, to report all at once."""
+        core = new_map(raw, {k: v for k, v in raw.items() if k not in _DECORATIONS},
+                       dict(raw.value_marks))
+        model = validate(NODE_FORMS[form], core, "", lambda diagnostic: None)
+        if model is not None:
+            self._build(form, model, core, mark, scope)
 
     def _build(self, form: str, model: Any, raw: Any, mark: Mark, scope: Scope) -> NodeIR | None:
         if form == "do":

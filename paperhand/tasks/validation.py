@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -47,6 +48,20 @@ def _path(loc: tuple[Any, ...]) -> str:
     return ".".join(str(p) for p in loc if not (isinstance(p, str) and p[:1].isupper()))
 
 
+_WITH_UNIT = re.compile(r"^\s*[-+]?[0-9.]+(e[-+]?[0-9]+)?\s*[a-zA-Zµ°/]+\s*$")
+
+
+def _unit_hint(loc: tuple[Any, ...], value: Any) -> str:
+    """A fix for ``timeout_s: 3 s``: the unit belongs in the key, the value is a number."""
+    key = next((p for p in reversed(loc) if isinstance(p, str)), "")
+    if isinstance(value, str) and _WITH_UNIT.match(value):
+        unit = key.rsplit("_", 1)[-1] if "_" in key else ""
+        number = re.match(r"\s*[-+]?[0-9.]+(e[-+]?[0-9]+)?", value)
+        suffix = f" (the key '{key}' already says the unit: {unit})" if unit else ""
+        return f"write the number alone, e.g. {key}: {number.group(0).strip() if number else 1}{suffix}"
+    return ""
+
+
 def diagnostics_from(
     error: ValidationError, model: type[BaseModel], data: Any, where: str,
     fallback: Mark | None = None,
@@ -90,6 +105,7 @@ def diagnostics_from(
             found.append(Diagnostic(
                 mark_of(data, loc), f"{where}: {path + ': ' if path else ''}{message}",
                 found=_describe(item.get("input")) if loc else "",
+                hint=_unit_hint(loc, item.get("input")),
             ))
     return found
 
