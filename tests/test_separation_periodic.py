@@ -46,3 +46,29 @@ def test_stop_at_next_boundary_finishes_the_current_stroke():
     end = stroke.stop_at_next_boundary(0.6)
     assert end == pytest.approx(0.75)
     assert stroke.finished(0.75) and not stroke.finished(0.74)
+
+
+def test_cut_short_goes_straight_back_to_the_boundary():
+    from paperhand.behaviours import finger_strokes
+    from paperhand.behaviours.context import RunContext
+    from paperhand.sheet import SheetSpec
+
+    class Robot:
+        name, time_s = "senoo-hand", 0.0
+        references: dict = {}
+
+        def set_joint_reference(self, group, reference):
+            self.references[group] = reference
+
+        def joint_positions(self, group):
+            return np.zeros(2)
+
+    robot = Robot()
+    context = RunContext(robot=robot, sheet=SheetSpec(size_mm=(91, 55), kind="stack"))
+    s = _sinusoid(boundary=2.787)
+    stroke = finger_strokes.start(context, "feed_finger", s, 0.0, None, 0.08)
+    mid = stroke.start_s + 0.1
+    back = finger_strokes.cut_short(context, "feed_finger", mid, 0.05)
+    assert back(mid) == pytest.approx(stroke(mid))
+    assert back(mid + 0.05) == pytest.approx(s.boundary_posture)
+    assert finger_strokes.stop(context, "feed_finger", mid) == pytest.approx(mid + 0.05)

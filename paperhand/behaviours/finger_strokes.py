@@ -67,5 +67,18 @@ def hold(
     return start(context, group, still, now, 0, approach_s)
 
 
+def cut_short(context: RunContext, group: str, now: float, approach_s: float) -> PeriodicStroke:
+    """Leave ``group``'s stroke now and go straight back to its boundary posture."""
+    stroke = running(context, group)
+    if stroke is None:
+        return hold(context, group, context.robot.joint_positions(group), now, approach_s)
+    posture = stroke.sinusoid.boundary_posture
+    zeros = np.zeros_like(posture)
+    back = PeriodicStroke(Sinusoid(zeros, posture, zeros, 1.0), now, stroke(now), 0, approach_s)
+    context.memory[MEMORY_KEY][group] = back
+    context.robot.set_joint_reference(group, back)
+    return back
+
+
 def count(context: RunContext, counter: str, strokes: int) -> None:
     context.signal(counter, context.signals.get(counter, 0.0) + strokes)

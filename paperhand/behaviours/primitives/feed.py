@@ -17,6 +17,11 @@ RETURN = "return_finger"
 
 
 class FeedParams(FeedStroke):
+    finish_stroke: bool = Field(
+        True,
+        description="when interrupted, finish the stroke to its boundary (Table 1 routine) "
+        "or go straight back to the boundary posture (§6.2: return earlier on overlap)",
+    )
     return_rest_rad: tuple[float, float] = Field(
         (-0.40, 1.40), description="(MP, IP) where the return finger waits, clear of the sheets"
     )
@@ -52,7 +57,10 @@ class Feed(Primitive[FeedParams]):
 
     def terminate(self, new_status: Status) -> None:
         if new_status == Status.INVALID and hasattr(self, "stroke"):
-            finger_strokes.stop(self.context, FEED, self.now)
+            if self.params.finish_stroke:
+                finger_strokes.stop(self.context, FEED, self.now)
+            else:
+                finger_strokes.cut_short(self.context, FEED, self.now, self.params.approach_s)
             self._count()
 
     def _count(self) -> None:
