@@ -2,10 +2,11 @@ schema: paperhand/task@1
 name: sheet-separation-fast
 description: >
   The faster strategy Senoo et al. propose in §6.2: overlap is judged earlier, closer to the
-  stack (a smaller x_thd), and the stroke parameters switch with the overlap state: while a
-  single sheet leads, the feed finger makes long strokes (a larger IP amplitude, raised
-  offset so it presses as deep); on overlap it stops on the next stroke boundary and the
-  return finger strokes back at once. Written only with the task language.
+  stack (a smaller x_thd), and the trajectory switches with the overlap state: while at most
+  one sheet is past x_thd the feed finger strokes faster (ω 12π instead of 8π; a longer IP
+  amplitude fed less in this hand's geometry, see docs/sheet-separation.md); on overlap it
+  leaves the stroke at once, straight back to its pressing posture, and the return finger
+  strokes back, also faster. Written only with the task language.
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
@@ -38,7 +39,10 @@ steps:
                     - {not: top_sheet_separated}
                 steps:
                   - do: feed
-                    with: {strokes: 1000, omega_rad_s: "${fast_omega_rad_s}"}
+                    with:
+                      strokes: 1000
+                      omega_rad_s: "${fast_omega_rad_s}"
+                      finish_stroke: false
               - check: top_sheet_separated
               - name: return until one remains
                 repeat:
