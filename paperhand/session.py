@@ -7,6 +7,7 @@ import json
 import math
 import os
 import time
+import traceback
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -101,6 +102,7 @@ def run(
             write_result(out_dir, result)
         return result
     world = None
+    watchers: list[RunObserver] = []
     try:
         world = spec.build(graph.world_params, graph.sheet, seed)
         tree = compile_task(graph)
@@ -111,12 +113,18 @@ def run(
         result.update(status=outcome.status, reason=outcome.reason, sim_time_s=outcome.sim_time_s,
                       ticks=outcome.ticks, primitive_durations_s=outcome.durations_s)
         result["metrics"] = {**context.signals, **_safe_metrics(world)}
+    except RobotFault as fault:
+        result.update(status="ERROR", reason=f"robot fault while building the world: {fault}")
+    except Exception as error:  # a bug, not a user mistake: keep the result and the traceback
+        result.update(status="ERROR", reason=f"internal error: {type(error).__name__}: {error}")
+        if out_dir is not None:
+            out_dir.mkdir(parents=True, exist_ok=True)
+            (out_dir / "error.log").write_text(traceback.format_exc())
+            result["reason"] += f" (traceback in {out_dir / 'error.log'})"
+    finally:
         result["wall_time_s"] = time.perf_counter() - wall_start
         for watcher in watchers:
             watcher.finished(result)
-    except RobotFault as fault:
-        result.update(status="ERROR", reason=f"robot fault while building the world: {fault}")
-    finally:
         if world is not None:
             world.close()
     result["wall_time_s"] = time.perf_counter() - wall_start

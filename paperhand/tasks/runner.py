@@ -106,7 +106,7 @@ def run_tree(
                 status, reason = "FAILURE", _failure_reason(tree)
                 break
             if robot.time_s >= timeout_s:
-                tree.interrupt()
+                tree.root.stop(Status.INVALID)
                 status, reason = "FAILURE", f"task timeout_s of {timeout_s:g} s reached"
                 break
             robot.advance()
@@ -115,6 +115,7 @@ def run_tree(
     except (PrimitiveUnavailable, RobotError) as error:
         status, reason = "ERROR", str(error)
     except KeyboardInterrupt:
+        tree.root.stop(Status.INVALID)
         status, reason = "ERROR", f"interrupted by the user at t={robot.time_s:.3f} s"
     durations.close(robot.time_s)
     return RunOutcome(status, reason, robot.time_s, time.perf_counter() - wall_start,
