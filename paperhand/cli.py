@@ -218,15 +218,22 @@ def replay(
 @app.command()
 def plot(
     run_dir: Annotated[Path, typer.Argument(help="output folder of a run made with --trace")],
+    start: Annotated[float | None, typer.Option("--from", help="window start, s")] = None,
+    end: Annotated[float | None, typer.Option("--to", help="window end, s")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="folder")] = None,
 ) -> None:
-    """Draw the seeds' figures for a traced run as PNG files in the run folder.
+    """Draw the seeds' figures for a traced run as PNG files (default RUN/plots).
 
-    Example: paperhand plot runs/sep1
+    --from/--to draw a time window, like Senoo Fig. 11's close-up.
+    Example: paperhand plot runs/sep1 --from 9 --to 13
     """
     from paperhand.views.plots import plot_run
 
+    window = None
+    if start is not None or end is not None:
+        window = (start if start is not None else 0.0, end if end is not None else float("inf"))
     try:
-        paths = plot_run(run_dir)
+        paths = plot_run(run_dir, output, window_s=window)
     except (FileNotFoundError, ValueError) as error:
         die(str(error))
     for path in paths:
