@@ -42,9 +42,9 @@ def _timed_counting() -> dict[str, float]:
     return spent
 
 
-def run(task: str, seed: int, sim_s: float) -> dict[str, float]:
+def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[str, float]:
     spent = _timed_counting()
-    graph = load(task, {})
+    graph = load(task, overrides)
     world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
     tree = compile_task(graph)
     context = RunContext(robot=world.robot, sheet=graph.sheet, rng=np.random.default_rng(seed))
@@ -90,8 +90,10 @@ def main() -> None:
     parser.add_argument("--task", default="paperhand/tasks/library/sheet_separation.yaml")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--sim-s", type=float, default=20.0)
+    parser.add_argument("--set", action="append", default=[], help="task parameter k=v")
     args = parser.parse_args()
-    report = run(args.task, args.seed, args.sim_s)
+    overrides = dict(item.split("=", 1) for item in args.set)
+    report = run(args.task, args.seed, args.sim_s, overrides)
     width = max(len(k) for k in report)
     for key, value in report.items():
         print(f"{key:<{width}}  {value}")

@@ -3,7 +3,7 @@ name: sheet-separation-fast
 description: >
   The faster strategy Senoo et al. propose in §6.2: overlap is judged earlier, closer to the
   stack (a smaller x_thd), and the trajectory switches with the overlap state: while at most
-  one sheet is past x_thd the feed finger strokes faster (ω 12π instead of 8π; a longer IP
+  one sheet is past x_thd the feed finger strokes faster (ω 10π instead of 8π; a longer IP
   amplitude fed less in this hand's geometry, see docs/sheet-separation.md); on overlap it
   leaves the stroke at once, straight back to its pressing posture, and the return finger
   strokes back, also faster. Written only with the task language.
@@ -12,8 +12,10 @@ params:
   sheets: {type: integer, default: 7}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
-  x_thd_mm: {type: number, default: 9.0}
+  x_thd_mm: {type: number, default: 12.0}
   fast_omega_rad_s: {type: number, default: 37.699}
+  return_omega_rad_s: {type: number, default: 25.133}
+  finish_stroke_on_overlap: {type: boolean, default: true}
 world:
   name: card-stack
   with:
@@ -42,12 +44,12 @@ steps:
                     with:
                       strokes: 1000
                       omega_rad_s: "${fast_omega_rad_s}"
-                      finish_stroke: false
+                      finish_stroke: "${finish_stroke_on_overlap}"
               - check: top_sheet_separated
               - name: return until one remains
                 repeat:
                   - do: return
-                    with: {omega_rad_s: "${fast_omega_rad_s}"}
+                    with: {omega_rad_s: "${return_omega_rad_s}"}
                 until: {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
                 max_iterations: 200
         until: top_sheet_separated
