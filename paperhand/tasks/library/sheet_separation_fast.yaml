@@ -1,12 +1,12 @@
 schema: paperhand/task@1
 name: sheet-separation-fast
 description: >
-  The faster strategy Senoo et al. propose in §6.2: overlap is judged earlier, closer to the
-  stack (a smaller x_thd), and the trajectory switches with the overlap state: while at most
-  one sheet is past x_thd the feed finger strokes faster (ω 10π instead of 8π; a longer IP
-  amplitude fed less in this hand's geometry, see docs/sheet-separation.md); on overlap it
-  leaves the stroke at once, straight back to its pressing posture, and the return finger
-  strokes back, also faster. Written only with the task language.
+  The faster strategy Senoo et al. propose in §6.2, as far as it helped in simulation: the
+  trajectory switches with the overlap state. While at most one sheet is past x_thd the feed
+  finger strokes faster (ω 12π instead of 8π); on overlap it stops on the next stroke
+  boundary and the return finger makes Table 1 strokes until one sheet remains. An earlier
+  x_thd, longer strokes and leaving a stroke at once are parameters to try; they were slower
+  or less safe here (docs/sheet-separation.md). Written only with the task language.
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
