@@ -55,7 +55,9 @@ def test_cut_short_goes_straight_back_to_the_boundary():
 
     class Robot:
         name, time_s = "senoo-hand", 0.0
-        references: dict = {}
+
+        def __init__(self):
+            self.references = {}
 
         def set_joint_reference(self, group, reference):
             self.references[group] = reference
