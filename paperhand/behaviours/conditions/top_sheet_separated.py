@@ -4,7 +4,9 @@ A sheet whose marked rear edge passes x_sep overhangs the case floor by more tha
 length and drops off into the bin. The condition holds on the frame where a marker that was
 seen past x_sep has left the view (none past x_sep minus a margin), and on later checks at
 that same robot time. Each such event
-adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` reads.
+adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` reads, and is
+published as the signal ``sheets_seen_separated`` (the world's ``sheets_separated`` metric is
+the ground truth).
 """
 
 from __future__ import annotations
@@ -49,5 +51,5 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
         memory[SIGHTED_KEY] = False
         memory[EVENT_KEY] = now
         memory[SEPARATED_KEY] = memory.get(SEPARATED_KEY, 0) + 1
-        self.context.signal(SEPARATED_KEY, memory[SEPARATED_KEY])
+        self.context.signal("sheets_seen_separated", memory[SEPARATED_KEY])
         return True, "top sheet left the stack"
