@@ -186,6 +186,7 @@ def batch(
     """Run independent seeds in parallel and summarise them.
 
     Writes OUT/trials.jsonl (one row per finished trial, kept on Ctrl-C) and OUT/summary.json.
+
     Example: paperhand batch valley-fold --trials 10 --workers 2 --out runs/vf
     """
     from paperhand.batch import run_batch
@@ -225,6 +226,7 @@ def plot(
     """Draw the seeds' figures for a traced run as PNG files (default RUN/plots).
 
     --from/--to draw a time window, like Senoo Fig. 11's close-up.
+
     Example: paperhand plot runs/sep1 --from 9 --to 13
     """
     from paperhand.views.plots import plot_run

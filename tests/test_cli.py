@@ -130,7 +130,7 @@ def test_every_command_has_help_with_an_example():
     for command in ("validate", "tree", "primitives", "schema", "run", "batch", "replay", "plot"):
         done = paperhand_cli(command, "--help")
         assert done.returncode == 0, command
-        assert "Example: paperhand" in done.stdout, command
+        assert "Example: paperhand" in " ".join(done.stdout.split()), command
 
 
 def test_package_sets_egl_without_a_display(tmp_path):
