@@ -92,3 +92,53 @@ def test_watchdog_names_an_ejected_card():
 def test_friction_values_must_match_the_stack(bad):
     with pytest.raises(ValueError):
         build(CardStackParams(friction_values=bad), STACK, seed=0)
+
+
+def _force_contact_by_contact(robot, geoms):
+    ids = {robot.model.geom(g).id for g in geoms}
+    total, wrench = np.zeros(3), np.zeros(6)
+    for i in range(robot.data.ncon):
+        contact = robot.data.contact[i]
+        first, second = contact.geom1 in ids, contact.geom2 in ids
+        if first != second:
+            mujoco.mj_contactForce(robot.model, robot.data, i, wrench)
+            force = contact.frame.reshape(3, 3).T @ wrench[:3]
+            total += -force if first else force
+    return total
+
+
+def test_fingertip_force_is_the_sum_over_the_tips_contacts():
+    _, context = _world((0.2,))
+    feed = Feed("feed", FeedParams(strokes=2))
+    feed.setup(context=context)
+    pressed = 0
+    for _ in range(80):
+        feed.tick_once()
+        context.robot.advance()
+        for tip in ("feed", "return"):
+            reading = context.robot.fingertip_force(tip)
+            expected = _force_contact_by_contact(context.robot, (f"{tip}_rubber", f"{tip}_link"))
+            np.testing.assert_array_equal(reading, expected)
+            pressed += bool(np.linalg.norm(reading) > 0.1)
+    assert pressed > 3  # the comparison covered contacts
+
+
+def _noisy_world():
+    world = build(CardStackParams(image_noise_std=20.0), STACK, seed=3)
+    return world, RunContext(robot=world.robot, sheet=STACK)
+
+
+def test_frames_an_observer_renders_do_not_change_the_image_noise():
+    watched, watched_context = _noisy_world()
+    plain, plain_context = _noisy_world()
+    for _ in range(3):
+        watched.robot.camera_frame("stack")  # an observer's frame
+        watched.robot.advance()
+        plain.robot.advance()
+    seen = stack_vision.strips_past(watched_context, StackCamera(), 12.0)
+    assert seen == stack_vision.strips_past(plain_context, StackCamera(), 12.0)
+    np.testing.assert_array_equal(
+        watched.robot.camera_frame("stack").rgb, plain.robot.camera_frame("stack").rgb
+    )
+    assert watched_context.signals["vision_frames"] == 1
+    assert watched.metrics()["camera_frames_rendered"] == 4

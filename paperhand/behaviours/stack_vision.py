@@ -1,7 +1,8 @@
 """The stack camera as the separation conditions see it: one count per image, cached.
 
 Conditions call :func:`strips_past`; the frame is taken (rendered) only then, at most once per
-robot time and camera, and its counts are shared through ``context.memory["stack_vision"]``.
+robot time and camera, and its counts are shared through ``context.memory["stack_vision"]``;
+each frame taken adds one to ``context.signals["vision_frames"]``.
 """
 
 from __future__ import annotations
@@ -13,6 +14,9 @@ from paperhand.params import Params
 from paperhand.perception import marker_count
 
 MEMORY_KEY = "stack_vision"
+FRAMES_SIGNAL = "vision_frames"
+"""Frames the conditions took (observers' frames are not counted; the world's
+``camera_frames_rendered`` counts every frame rendered)."""
 
 
 class StackCamera(Params):
@@ -33,6 +37,7 @@ def strips_past(context: RunContext, camera: StackCamera, x_mm: float) -> float:
     cached = memory.get(camera.camera)
     if cached is None or cached[0] != now:
         frame = context.robot.camera_frame(camera.camera)
+        context.signal(FRAMES_SIGNAL, context.signals.get(FRAMES_SIGNAL, 0.0) + 1)
         calibration = marker_count.calibration_from_pinhole(
             frame.intrinsics.fx,
             frame.intrinsics.cx,

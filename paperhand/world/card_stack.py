@@ -9,6 +9,7 @@ Ground truth (which cards left the stack, singly or together) is only in :meth:`
 from __future__ import annotations
 
 import math
+import zlib
 from typing import Any, Literal
 
 import mujoco
@@ -105,14 +106,18 @@ GAINS = {
 }
 
 
-def _image_effects(p: CardStackParams, seed: int):
+def _image_effects(p: CardStackParams, seed: int, camera: str):
+    """Exposure and noise; the noise of a frame depends only on (seed, camera, physics step),
+    so frames an observer renders (trace, video) never change what the conditions see."""
     if p.image_noise_std == 0.0 and p.exposure == 1.0:
         return None
-    rng = np.random.default_rng(seed + 7919)
+    camera_key = zlib.crc32(camera.encode())
 
     def post(rgb: np.ndarray, time_s: float) -> np.ndarray:
         image = rgb.astype(np.float32) * p.exposure
         if p.image_noise_std > 0.0:
+            step = round(time_s / p.timestep_s)
+            rng = np.random.default_rng([seed, 7919, camera_key, step])
             image += rng.normal(0.0, p.image_noise_std, image.shape).astype(np.float32)
         return np.clip(image, 0, 255).astype(np.uint8)
 
@@ -178,7 +183,7 @@ class CardStackWorld(SimWorld):
             },
             cameras={
                 "stack": CameraSpec(
-                    params.camera_width_px, params.camera_height_px, _image_effects(params, seed)
+                    params.camera_width_px, params.camera_height_px, _image_effects(params, seed, "stack")
                 )
             },
         )
@@ -200,7 +205,7 @@ class CardStackWorld(SimWorld):
         singles = out["sheets_separated"]
         out["seconds_per_sheet"] = round(out["sim_time_s"] / singles, 3) if singles else None
         out["frictions"] = [round(float(m), 4) for m in self.frictions]
-        out["camera_frames"] = self._robot.frames_rendered
+        out["camera_frames_rendered"] = self._robot.frames_rendered
         out["wall_physics_s"] = round(self._robot.wall_s["physics"], 3)
         out["wall_rendering_s"] = round(self._robot.wall_s["rendering"], 3)
         return out

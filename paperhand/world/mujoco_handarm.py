@@ -98,7 +98,7 @@ class MuJoCoHandArm(HandArm):
         self._renderers: dict[str, mujoco.Renderer] = {}
         self._frames: dict[str, Frame] = {}
         self._tip_geoms = {
-            name: {model.geom(g).id for g in tip.geoms} for name, tip in layout.fingertips.items()
+            name: _geom_mask(model, tip.geoms) for name, tip in layout.fingertips.items()
         }
         self.wall_s = {"physics": 0.0, "rendering": 0.0}
         self.frames_rendered = 0
@@ -205,18 +205,19 @@ class MuJoCoHandArm(HandArm):
     def fingertip_force(self, fingertip: str) -> np.ndarray:
         """Sum of contact forces on the fingertip's geoms, acting on the fingertip (N)."""
         self._tip(fingertip)
-        geoms = self._tip_geoms[fingertip]
-        total = np.zeros(3)
-        wrench = np.zeros(6)
         data = self.data
-        for i in range(data.ncon):
-            contact = data.contact[i]
-            first, second = contact.geom1 in geoms, contact.geom2 in geoms
-            if first == second:
-                continue
-            mujoco.mj_contactForce(self.model, data, i, wrench)
-            force = contact.frame.reshape(3, 3).T @ wrench[:3]
-            total += -force if first else force
+        total = np.zeros(3)
+        if data.ncon == 0:
+            return total
+        is_tip = self._tip_geoms[fingertip]
+        contacts = data.contact
+        first, second = is_tip[contacts.geom1], is_tip[contacts.geom2]
+        frames = contacts.frame
+        wrench = np.zeros(6)
+        for i in np.flatnonzero(first != second):
+            mujoco.mj_contactForce(self.model, data, int(i), wrench)
+            force = frames[i].reshape(3, 3).T @ wrench[:3]
+            total += -force if first[i] else force
         return total
 
     # Cameras -----------------------------------------------------------------------------
@@ -267,6 +268,12 @@ class MuJoCoHandArm(HandArm):
         for renderer in self._renderers.values():
             renderer.close()
         self._renderers.clear()
+
+
+def _geom_mask(model: mujoco.MjModel, names: Sequence[str]) -> np.ndarray:
+    mask = np.zeros(model.ngeom, dtype=bool)
+    mask[[model.geom(g).id for g in names]] = True
+    return mask
 
 
 def _constant(values: np.ndarray) -> JointReference:
