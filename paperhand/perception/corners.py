@@ -17,6 +17,9 @@ from paperhand.robots.interface import CameraIntrinsics, Frame
 
 MIN_PIXELS = 10
 """Fewer marker pixels than this and the marker counts as hidden."""
+PARTIAL = 0.6
+"""A marker showing less than this fraction of its largest area so far counts as hidden:
+a partly covered marker would give a biased centroid."""
 
 
 @dataclass(frozen=True)
@@ -91,11 +94,16 @@ class CornerTracker:
     def __init__(self, markers: Mapping[str, str]) -> None:
         self.markers = dict(markers)
         self.estimates: dict[str, CornerEstimate] = {}
+        self.largest_px: dict[str, int] = {}
 
     def update(self, frame: Frame) -> dict[str, CornerEstimate]:
         sightings = find_markers(frame, set(self.markers.values()))
         for point, colour in self.markers.items():
             seen = sightings.get(colour)
+            if seen is not None:
+                self.largest_px[point] = max(self.largest_px.get(point, 0), seen.pixels)
+                if seen.pixels < PARTIAL * self.largest_px[point]:
+                    seen = None
             if seen is not None and seen.position is not None:
                 self.estimates[point] = CornerEstimate(
                     point, seen.centroid_px, seen.position, frame.time_s, stale=False

@@ -33,6 +33,8 @@ class Finger:
     torques: tuple[float, ...]
     rest_deg: tuple[float, ...]
     friction: float
+    park_deg: tuple[float, ...] = ()
+    """Posture of the finger when it has no Cartesian target (curled out of the way)."""
 
 
 @dataclass(frozen=True)
@@ -46,11 +48,13 @@ class Arm:
 _AXIS = {"x": "1 0 0", "y": "0 1 0", "z": "0 0 1"}
 
 LEFT_FINGER_AXES = ("z", "x", "y", "x", "y", "y", "x")
-LEFT_FINGER_LENGTHS = (0.012, 0.030, 0.012, 0.030, 0.012, 0.025, 0.012)
+LEFT_FINGER_LENGTHS = (0.015, 0.045, 0.015, 0.045, 0.015, 0.040, 0.015)
 LEFT_FINGER_REST = (0.0, 0.0, 25.0, 0.0, 35.0, 30.0, 0.0)
+LEFT_FINGER_PARK = (0.0, 0.0, 60.0, 0.0, 70.0, 60.0, 0.0)
 RIGHT_FINGER_AXES = ("z", "x", "x", "z")
 RIGHT_FINGER_LENGTHS = (0.010, 0.065, 0.055, 0.008)
 RIGHT_FINGER_REST = (0.0, -40.0, -60.0, 0.0)
+RIGHT_FINGER_PARK = (0.0, -90.0, -90.0, 0.0)
 
 LEFT = Arm(
     "left",
@@ -58,9 +62,9 @@ LEFT = Arm(
     home=(-0.20, 0.10, 0.20),
     fingers=(
         Finger("m1", (0.0, 0.025, 0.0), LEFT_FINGER_AXES, LEFT_FINGER_LENGTHS,
-               LEFT_FINGER_TORQUE_NM, LEFT_FINGER_REST, NAIL_FRICTION),
+               LEFT_FINGER_TORQUE_NM, LEFT_FINGER_REST, NAIL_FRICTION, LEFT_FINGER_PARK),
         Finger("m2", (0.0, -0.025, 0.0), LEFT_FINGER_AXES, LEFT_FINGER_LENGTHS,
-               LEFT_FINGER_TORQUE_NM, LEFT_FINGER_REST, PAD_FRICTION),
+               LEFT_FINGER_TORQUE_NM, LEFT_FINGER_REST, PAD_FRICTION, LEFT_FINGER_PARK),
     ),
 )
 RIGHT = Arm(
@@ -69,7 +73,7 @@ RIGHT = Arm(
     home=(0.25, -0.20, 0.22),
     fingers=tuple(
         Finger(f"g{i + 1}", base, RIGHT_FINGER_AXES, RIGHT_FINGER_LENGTHS,
-               RIGHT_FINGER_TORQUE_NM, RIGHT_FINGER_REST, PAD_FRICTION)
+               RIGHT_FINGER_TORQUE_NM, RIGHT_FINGER_REST, PAD_FRICTION, RIGHT_FINGER_PARK)
         for i, base in enumerate(((0.025, -0.02, 0.0), (-0.025, -0.02, 0.0), (0.0, 0.025, 0.0)))
     ),
 )
@@ -190,7 +194,7 @@ def home_positions() -> dict[str, float]:
         home.update(zip(slider_names(arm), arm.home, strict=True))
         home.update({name: 0.0 for name in wrist_names(arm)})
         for finger in arm.fingers:
-            home.update(zip(finger_joint_names(finger), np.radians(finger.rest_deg), strict=True))
+            home.update(zip(finger_joint_names(finger), np.radians(finger.park_deg), strict=True))
     return home
 
 

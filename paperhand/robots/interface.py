@@ -168,6 +168,14 @@ class HandArm(abc.ABC):
         """Switch position-based impedance control on (or off with ``None``) for a fingertip."""
         raise RobotError(f"robot {self.name!r} has no impedance control")
 
+    def set_grip(self, fingertip: str, closed: bool) -> None:
+        """Close or open a fingertip's pinch (e.g. nail against pad) on what it presses."""
+        raise RobotError(f"robot {self.name!r} has no pinch on {fingertip!r}")
+
+    def release_fingertip(self, fingertip: str) -> None:
+        """Stop Cartesian control of a fingertip and let it return to its rest posture."""
+        raise RobotError(f"robot {self.name!r} has no Cartesian fingertip control")
+
     # Cameras -----------------------------------------------------------------------------
     @abc.abstractmethod
     def camera_frame(self, camera: str) -> Frame:

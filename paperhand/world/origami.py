@@ -193,7 +193,7 @@ def _scene_xml(
   <asset>{sheet_assets(sheet)}</asset>
   <worldbody>
     <light pos="0 0 1.2" dir="0 0 -1" castshadow="false" diffuse="0.8 0.8 0.8"/>
-    <geom name="table" type="box" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 -0.01"
+    <geom name="table" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 0"
       rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1"
       solimp="0.9999 0.99999 0.001"/>
     <camera name="{CAMERA}" pos="0 0 0.55" xyaxes="1 0 0 0 1 0" fovy="40"/>

@@ -29,6 +29,8 @@ from paperhand.robots.interface import (
 )
 
 StepHook = Callable[[mujoco.MjData], None]
+WRIST_SPEED_M_S = 0.12
+"""The arm carries the hand at most this fast, so that the fingers' IK stays trackable."""
 GripHook = Callable[[str, bool], None]
 
 
@@ -89,10 +91,7 @@ class DualArmRobot(HandArm):
             for arm in dual_arm.ARMS
             for f in arm.fingers
         }
-        self._rest_offset = {
-            f: data.site_xpos[self._tip_site[f]] - self._wrist_position(self._arm_of(f))
-            for f in dual_arm.FINGERTIPS
-        }
+        self._rest_offset = self._rest_offsets()
         self._targets: dict[str, np.ndarray] = {}
         self._finger_q: dict[str, np.ndarray] = {}
         self._finger_jz: dict[str, np.ndarray] = {}
@@ -100,6 +99,7 @@ class DualArmRobot(HandArm):
         self._force_buffer = np.zeros(6)
         self._forces: dict[str, np.ndarray] = {f: np.zeros(3) for f in dual_arm.FINGERTIPS}
         self.ik_solves = 0
+        self._wrist_pending: dict[str, bool] = {}
 
     # Names ----------------------------------------------------------------------------
     @property
@@ -163,6 +163,9 @@ class DualArmRobot(HandArm):
         self._references.pop(group, None)
         for joint, value in zip(names, targets, strict=True):
             self.data.ctrl[self._actuator[joint]] = value
+        for arm in dual_arm.ARMS:
+            if group in (f"{arm.name}_wrist", f"{arm.name}_arm"):
+                self._solve_hand(arm)
 
     def set_joint_reference(self, group: str, reference: JointReference) -> None:
         self.joint_names(group)
@@ -189,10 +192,10 @@ class DualArmRobot(HandArm):
         self._targets.pop(fingertip, None)
         self._impedance.pop(fingertip, None)
         finger = self._finger(fingertip)
-        rest = np.radians(finger.rest_deg)
-        self._finger_q[fingertip] = rest
+        self._finger_q.pop(fingertip, None)
         self._finger_jz.pop(fingertip, None)
-        for joint, value in zip(dual_arm.finger_joint_names(finger), rest, strict=True):
+        park = np.radians(finger.park_deg)
+        for joint, value in zip(dual_arm.finger_joint_names(finger), park, strict=True):
             self.data.ctrl[self._actuator[joint]] = value
         self._solve_hand(self._arm_of(fingertip))
 
@@ -251,6 +254,9 @@ class DualArmRobot(HandArm):
 
     # Time -----------------------------------------------------------------------------
     def advance(self) -> None:
+        for arm in dual_arm.ARMS:
+            if self._wrist_pending.get(arm.name):
+                self._solve_hand(arm)
         steps = max(1, round(self._decision / self.control_period_s))
         for _ in range(steps):
             self._control_step()
@@ -301,8 +307,24 @@ class DualArmRobot(HandArm):
         active = [f.name for f in arm.fingers if f.name in self._targets]
         sliders = dual_arm.slider_names(arm)
         if active:
-            wrist = np.mean([self._targets[f] - self._rest_offset[f] for f in active], axis=0)
-            for joint, value in zip(sliders, wrist, strict=True):
+            yaw = float(self.data.ctrl[self._actuator[dual_arm.wrist_names(arm)[0]]])
+            c, s = np.cos(yaw), np.sin(yaw)
+            turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            offset = {f: turn @ self._rest_offset[f] for f in active}
+            wrist = np.mean([self._targets[f] - offset[f] for f in active], axis=0)
+            spread = max(
+                float(np.linalg.norm((self._targets[f] - offset[f] - wrist)[:2])) for f in active
+            )
+            rest_height = -min(self._rest_offset[f][2] for f in active)
+            reach = 0.9 * rest_height
+            wrist[2] += np.sqrt(max(reach**2 - spread**2, (0.5 * reach) ** 2)) - rest_height
+            current = np.array([self.data.ctrl[self._actuator[j]] for j in sliders])
+            step = wrist - current
+            limit = WRIST_SPEED_M_S * self._decision
+            if np.linalg.norm(step) > limit:
+                step *= limit / np.linalg.norm(step)
+            self._wrist_pending[arm.name] = np.linalg.norm(step) < np.linalg.norm(wrist - current)
+            for joint, value in zip(sliders, current + step, strict=True):
                 self.data.ctrl[self._actuator[joint]] = value
         qpos = self.data.qpos.copy()
         for joint in self.joint_names():
@@ -322,6 +344,24 @@ class DualArmRobot(HandArm):
             q = result.q + self._finger_jz[fingertip] @ (axis * offset)
             for joint, value in zip(dual_arm.finger_joint_names(finger), q, strict=True):
                 self.data.ctrl[self._actuator[joint]] = value
+
+    def _rest_offsets(self) -> dict[str, np.ndarray]:
+        """Each fingertip relative to its wrist, in the rest posture and wrist at zero."""
+        scratch = mujoco.MjData(self.model)
+        scratch.qpos[:] = self.data.qpos
+        for arm in dual_arm.ARMS:
+            for finger in arm.fingers:
+                for joint, value in zip(dual_arm.finger_joint_names(finger),
+                                        np.radians(finger.rest_deg), strict=True):
+                    scratch.qpos[self._qpos[joint]] = value
+            for joint in dual_arm.wrist_names(arm):
+                scratch.qpos[self._qpos[joint]] = 0.0
+        mujoco.mj_kinematics(self.model, scratch)
+        return {
+            f: scratch.site_xpos[self._tip_site[f]]
+            - np.array([scratch.qpos[self._qpos[j]] for j in dual_arm.slider_names(self._arm_of(f))])
+            for f in dual_arm.FINGERTIPS
+        }
 
     def _wrist_position(self, arm: dual_arm.Arm) -> np.ndarray:
         return np.array([self.data.qpos[self._qpos[j]] for j in dual_arm.slider_names(arm)])

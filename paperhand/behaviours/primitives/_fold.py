@@ -1,17 +1,32 @@
-"""Parameters shared by the fold primitives: which point is brought onto which.
+"""What the fold primitives share: their parameters, the fold's geometry seen by the camera,
+and a scripted-primitive base whose ``script()`` generator yields once per tick.
 
 The crease of a valley fold that brings ``bring`` onto ``onto`` is their perpendicular
-bisector, so a primitive derives it from the two points instead of taking it as input.
+bisector, so a primitive derives it from the two points instead of taking it as input. The
+geometry comes from the corner markers (vision), never from the world: ``memory["fold"]``.
+Finger roles on the dual-arm robot: ``m2`` pinches the moving corner, ``g1`` (the other arm)
+holds the fixed part, ``m1`` presses the crease with its nail.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from py_trees.common import Status
 from pydantic import Field, model_validator
 
+from paperhand.behaviours.base import Primitive
+from paperhand.behaviours.origami_vision import look
 from paperhand.behaviours.registry import PointName
 from paperhand.params import Params
+from paperhand.perception.corners import CornerEstimate
 
 DUAL_ARM = ("dual-arm",)
+MARKER_INSET_M = 0.010
+"""A corner marker's centroid lies this far inside its corner along both edges."""
+PINCH, HOLD, PRESS = "m2", "g1", "m1"
 
 
 class FoldParams(Params):
@@ -25,5 +40,108 @@ class FoldParams(Params):
         return self
 
 
+def up(height_m: float) -> np.ndarray:
+    """A vertical offset."""
+    return np.array([0.0, 0.0, height_m])
+
+
 def fold_label(params: FoldParams) -> str:
     return f"{params.bring}→{params.onto}"
+
+
+@dataclass(frozen=True)
+class FoldGeometry:
+    """The fold in the robot frame: crease through ``mid`` along ``along``; ``toward`` points
+    from the crease to the moving side; ``reach_m`` is the corner's distance to the crease."""
+
+    mid: np.ndarray
+    toward: np.ndarray
+    along: np.ndarray
+    reach_m: float
+    bring_corner: np.ndarray
+    onto_corner: np.ndarray
+    onto_marker: np.ndarray
+    table_z: float
+
+    def onto_corner_at(self, marker: np.ndarray) -> np.ndarray:
+        """The `onto` corner from a (re)measured `onto` marker, offset as first measured."""
+        return marker + np.r_[self.onto_corner[:2] - self.onto_marker[:2], 0.0]
+
+    def point(self, toward_m: float, along_m: float, height_m: float) -> np.ndarray:
+        p = self.mid + toward_m * self.toward + along_m * self.along
+        return np.array([p[0], p[1], self.table_z + height_m])
+
+
+def corner_from_marker(marker: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """A sheet corner from its marker centroid: √2 × inset further out from the centre."""
+    out = marker[:2] - centre[:2]
+    out /= np.linalg.norm(out)
+    return np.r_[marker[:2] + out * MARKER_INSET_M * np.sqrt(2), marker[2]]
+
+
+def fold_geometry(seen: dict[str, CornerEstimate], bring: str, onto: str) -> FoldGeometry:
+    centre = np.mean([e.position for e in seen.values()], axis=0)
+    b = corner_from_marker(seen[bring].position, centre)
+    o = corner_from_marker(seen[onto].position, centre)
+    mid = (seen[bring].position[:2] + seen[onto].position[:2]) / 2
+    toward = (b[:2] - o[:2]) / np.linalg.norm(b[:2] - o[:2])
+    along = np.array([-toward[1], toward[0]])
+    table_z = float(np.median([e.position[2] for e in seen.values()])) - 0.0002
+    reach = float((b[:2] - mid) @ toward)
+    return FoldGeometry(mid, toward, along, reach, b, o, seen[onto].position, table_z)
+
+
+class ScriptedPrimitive(Primitive):
+    """A primitive written as a generator: each ``yield`` waits one tick (one decision)."""
+
+    def start(self) -> None:
+        self._script = self.script()
+
+    def step(self) -> Status:
+        try:
+            outcome = next(self._script)
+        except StopIteration:
+            return self.succeed(self.feedback_message)
+        return outcome if isinstance(outcome, Status) else Status.RUNNING
+
+    def script(self) -> Iterator[Status | None]:
+        raise NotImplementedError
+
+    def look(self) -> dict[str, CornerEstimate]:
+        return look(self.context)
+
+    def geometry(self) -> FoldGeometry | None:
+        found = self.context.memory.get("fold")
+        return found if isinstance(found, FoldGeometry) else None
+
+    def move(
+        self, tips: dict[str, np.ndarray], speed_mm_s: float, settle_s: float = 0.05
+    ) -> Iterator[None]:
+        """Straight-line Cartesian moves of several fingertips at once, at a bounded speed."""
+        starts = {t: self._commanded(t) for t in tips}
+        length = max(float(np.linalg.norm(tips[t] - starts[t])) for t in tips)
+        duration = length / (speed_mm_s / 1000.0) + 1e-9
+        t0 = self.now
+        while True:
+            s = min((self.now - t0) / duration, 1.0)
+            for tip, goal in tips.items():
+                self._command(tip, starts[tip] + (goal - starts[tip]) * s)
+            if s >= 1.0:
+                break
+            yield None
+        yield from self.wait(settle_s)
+
+    def wait(self, seconds: float) -> Iterator[None]:
+        t0 = self.now
+        while self.now - t0 < seconds:
+            yield None
+
+    def _commanded(self, tip: str) -> np.ndarray:
+        memory = self.context.memory.setdefault("tip_targets", {})
+        if tip not in memory:
+            memory[tip] = self.robot.fingertip_pose(tip).position.copy()
+        return memory[tip].copy()
+
+    def _command(self, tip: str, position: np.ndarray) -> None:
+        self.context.memory.setdefault("tip_targets", {})[tip] = position.copy()
+        self.robot.set_fingertip_target(tip, position)

@@ -1,28 +1,96 @@
-"""Slide the turned-up corner onto its target by visual feedback."""
+"""Move the turned-up corner onto its target by visual feedback."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
+import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
-from paperhand.behaviours.base import Primitive, PrimitiveUnavailable
-from paperhand.behaviours.primitives._fold import DUAL_ARM, FoldParams, fold_label
+from paperhand.behaviours.primitives._fold import (
+    DUAL_ARM,
+    PINCH,
+    PRESS,
+    FoldGeometry,
+    FoldParams,
+    ScriptedPrimitive,
+    fold_label,
+)
 from paperhand.behaviours.registry import primitive
+from paperhand.robots.interface import ImpedanceSetpoint
 
 
 class AdjustCornersParams(FoldParams):
-    within_mm: float = Field(1.0, gt=0, description="stop at this marker distance")
-    gain: float = Field(0.8, gt=0, le=1, description="error fraction corrected per look")
-    press_force_n: float = Field(0.6, gt=0, le=5, description="force on the flap while sliding it")
-    max_speed_mm_s: float = Field(20.0, gt=0, le=100, description="fingertip speed limit")
+    within_mm: float = Field(0.8, gt=0, description="stop at this marker distance")
+    gain: float = Field(0.7, gt=0, le=1, description="error fraction corrected per look")
+    max_step_mm: float = Field(6.0, gt=0, le=30, description="largest correction per look")
+    speed_mm_s: float = Field(20.0, gt=0, le=100, description="fingertip speed")
+    lower_to_mm: float = Field(2.0, ge=0, le=20, description="final pinch height above the sheet")
     max_looks: int = Field(40, gt=0, description="camera looks before giving up")
+    flatten_mm: float = Field(35.0, ge=0, le=80, description="nail presses the flap this far in")
+    flatten_force_n: float = Field(0.5, ge=0, le=3, description="force of that press")
 
 
 @primitive("adjust_corners", AdjustCornersParams, robots=DUAL_ARM, label=fold_label)
-class AdjustCorners(Primitive[AdjustCornersParams]):
-    """Slide the turned-up corner onto its target by visual feedback."""
+class AdjustCorners(ScriptedPrimitive):
+    """Move the turned-up corner onto its target by visual feedback.
+
+    Each look compares the moving marker (visible, on the back of the flap) with the target
+    marker (hidden under the flap by now: its last measurement, marked stale) in the table
+    plane and moves the pinch by a fraction of the error, lowering it step by step.
+    """
 
     max_duration_s = 20.0
 
-    def step(self) -> Status:
-        raise PrimitiveUnavailable("adjust_corners is not implemented yet")
+    def script(self) -> Iterator[Status | None]:
+        p = self.params
+        geometry = self.geometry()
+        if geometry is None:
+            yield self.fail("no fold measured; run initial_positioning first")
+            return
+        target = self.robot.fingertip_pose(PINCH).position.copy()
+        if p.flatten_mm > 0:
+            yield from self._flatten(target, geometry)
+        error_mm = np.inf
+        for look_number in range(p.max_looks):
+            seen = self.look()
+            height = target[2] - geometry.table_z
+            if p.onto not in seen:
+                yield self.fail(f"never saw {p.onto}'s marker")
+                return
+            if p.bring in seen and not seen[p.bring].stale:
+                error = seen[p.onto].position[:2] - seen[p.bring].position[:2]
+            else:
+                # The marker is covered by the fingers: the pinch itself says where the corner
+                # is (it was caught under the fingertip's centre), the target is the marker's
+                # corner.
+                corner = geometry.onto_corner_at(seen[p.onto].position)
+                tip = self.robot.fingertip_pose(PINCH).position
+                error = corner[:2] - tip[:2]
+            error_mm = float(np.linalg.norm(error) * 1000)
+            self.context.signal(f"adjust_{p.bring}{p.onto}_mm", error_mm)
+            low = target[2] - geometry.table_z <= p.lower_to_mm / 1000.0 + 1e-4
+            if error_mm <= p.within_mm and low:
+                self.feedback_message = f"{p.bring}–{p.onto} {error_mm:.2f} mm after {look_number}"
+                return
+            step = error * p.gain
+            limit = p.max_step_mm / 1000.0
+            if np.linalg.norm(step) > limit:
+                step *= limit / np.linalg.norm(step)
+            target[:2] += step
+            target[2] = geometry.table_z + max(p.lower_to_mm / 1000.0, height * 0.6)
+            yield from self.move({PINCH: target.copy()}, p.speed_mm_s, settle_s=0.1)
+        yield self.fail(f"{p.bring} still {error_mm:.1f} mm from {p.onto} after {p.max_looks} looks")
+
+    def _flatten(self, pinch: np.ndarray, geometry: FoldGeometry) -> Iterator[None]:
+        """Press the flap's back flat behind the corner so that its marker faces the camera."""
+        p = self.params
+        spot = pinch.copy()
+        spot[:2] += geometry.toward * p.flatten_mm / 1000.0
+        spot[2] = geometry.table_z + 0.03
+        yield from self.move({PRESS: spot}, 60.0)
+        spot[2] = geometry.table_z + 0.0066
+        yield from self.move({PRESS: spot}, p.speed_mm_s)
+        self.robot.set_impedance(PRESS, ImpedanceSetpoint(target_force_n=p.flatten_force_n))
+        yield from self.wait(0.3)

@@ -1,26 +1,64 @@
-"""Turn the lifted part over the crease by pushing its back with one fingertip."""
+"""Turn the pinched corner over the crease onto the fixed part."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
+import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
-from paperhand.behaviours.base import Primitive, PrimitiveUnavailable
-from paperhand.behaviours.primitives._fold import DUAL_ARM, FoldParams, fold_label
+from paperhand.behaviours.primitives._fold import (
+    DUAL_ARM,
+    PINCH,
+    FoldParams,
+    ScriptedPrimitive,
+    fold_label,
+)
 from paperhand.behaviours.registry import primitive
 
 
 class TurningUpParams(FoldParams):
-    speed_deg_s: float = Field(60.0, gt=0, le=180, description="angular speed about the crease")
-    over_deg: float = Field(150.0, gt=90, le=178, description="how far the flap is turned")
-    hold_force_n: float = Field(1.0, ge=0, le=5, description="force of the holding finger")
+    speed_deg_s: float = Field(40.0, gt=0, le=180, description="angular speed about the crease")
+    end_height_mm: float = Field(12.0, gt=0, le=60, description="corner height at the end")
 
 
 @primitive("turning_up", TurningUpParams, robots=DUAL_ARM, label=fold_label)
-class TurningUp(Primitive[TurningUpParams]):
-    """Turn the lifted part over the crease by pushing its back with one fingertip."""
+class TurningUp(ScriptedPrimitive):
+    """Turn the pinched corner over the crease onto the fixed part.
+
+    The pinch carries the corner on a half circle about the crease line while the holding
+    finger keeps the fixed part down (it stays there until the corner is pinned on its
+    target: free, the fixed part would flip over instead).
+    """
 
     max_duration_s = 20.0
 
-    def step(self) -> Status:
-        raise PrimitiveUnavailable("turning_up is not implemented yet")
+    def script(self) -> Iterator[Status | None]:
+        p = self.params
+        geometry = self.geometry()
+        if geometry is None:
+            yield self.fail("no fold measured; run initial_positioning first")
+            return
+        start = self.robot.fingertip_pose(PINCH).position
+        radius = float((start[:2] - geometry.mid) @ geometry.toward)
+        height0 = start[2] - geometry.table_z
+        along = float((start[:2] - geometry.mid) @ geometry.along)
+        duration = 180.0 / p.speed_deg_s
+        t0 = self.now
+        while True:
+            s = min((self.now - t0) / duration, 1.0)
+            theta = np.pi * s
+            height = height0 + (p.end_height_mm / 1000.0 - height0) * s
+            target = geometry.point(radius * np.cos(theta), along, height + radius * np.sin(theta))
+            self._command(PINCH, target)
+            if s >= 1.0:
+                break
+            yield None
+        yield from self.wait(0.3)
+        tip = self.robot.fingertip_pose(PINCH).position
+        landed = float((tip[:2] - geometry.mid) @ geometry.toward)
+        if landed > 0:
+            yield self.fail(f"the pinch holding {p.bring} is still on its own side of the crease")
+            return
+        self.feedback_message = f"{p.bring} over the crease, {-landed * 1000:.0f} mm beyond it"

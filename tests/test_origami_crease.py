@@ -1,0 +1,69 @@
+"""The crease rule: a sharp bend under a pressing finger creases those edges, and only then."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from paperhand.sheet import SheetSpec
+from paperhand.world.crease import CreaseModel, CreaseRule
+from paperhand.world.paper_sheet import sheet_assets, sheet_body, union_jack
+
+SIDE_M, CELLS = 0.08, 8
+PRESS_KG = 0.3
+"""The finger presses with its weight, about 3 N; it touches only the paper, so that all of
+its weight goes through the fold."""
+LIGHT_KG = 0.03
+
+
+def _scene(finger_z: float, mass_kg: float) -> tuple[mujoco.MjModel, mujoco.MjData, CreaseModel]:
+    gravcomp = 1 if finger_z > 0.02 else 0
+    sheet = SheetSpec.square(SIDE_M * 1000)
+    xml = f"""<mujoco><option timestep="0.001" integrator="discrete" solver="Newton"/>
+      <asset>{sheet_assets(sheet)}</asset><worldbody>
+      <geom name="table" type="plane" size="0.2 0.2 0.01"/>
+      <body name="finger" pos="{SIDE_M / 2 - 0.003} {SIDE_M / 2} {finger_z}" gravcomp="{gravcomp}">
+        <joint type="slide" axis="0 0 1"/>
+        <geom name="tip" type="sphere" size="0.006" mass="{mass_kg}" contype="2" conaffinity="2"
+          solimp="0.9999 0.99999 0.001"/></body>
+      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, CELLS)}
+      </worldbody></mujoco>"""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "tip")
+    return model, data, CreaseModel(model, 0, {tip}, CreaseRule(period_steps=1))
+
+
+def _fold_in_half(data: mujoco.MjData) -> None:
+    """Test set-up only: place the right half folded over the left one, 1 mm above it."""
+    rest, _ = union_jack(CELLS, (SIDE_M, SIDE_M))
+    folded = rest.copy()
+    right = rest[:, 0] > SIDE_M / 2 + 1e-9
+    folded[right, 0] = SIDE_M - rest[right, 0]
+    folded[right, 2] = 0.001
+    data.qpos[1 : 1 + rest.size] = (folded - rest).ravel()
+
+
+def _midline_edges(crease: CreaseModel) -> set[int]:
+    rest, _ = union_jack(CELLS, (SIDE_M, SIDE_M))
+    on = np.abs(rest[:, 0] - SIDE_M / 2) < 1e-9
+    return {int(e) for e in crease.interior if on[crease.edges[e]].all()}
+
+
+@pytest.mark.parametrize("finger_z, mass_kg, expect_crease", [
+    (0.0066, PRESS_KG, True),   # pressed at about 3 N: creases
+    (0.0066, LIGHT_KG, False),  # touched at about 0.3 N: light handling does not crease
+    (0.05, PRESS_KG, False),    # nobody presses
+])
+def test_crease_needs_both_a_sharp_bend_and_a_press(finger_z, mass_kg, expect_crease):
+    model, data, crease = _scene(finger_z, mass_kg)
+    _fold_in_half(data)
+    for _ in range(150):
+        mujoco.mj_step(model, data)
+        crease.after_step(data)
+    creased = set(crease.creased_edges())
+    if expect_crease:
+        assert creased and creased <= _midline_edges(crease)
+        first = crease.bend_start + min(creased) * crease.per_edge
+        assert not model.flex_bending[first : first + crease.per_edge].any()
+    else:
+        assert not creased
