@@ -28,7 +28,7 @@ class AdjustCornersParams(FoldParams):
     speed_mm_s: float = Field(20.0, gt=0, le=100, description="fingertip speed")
     lower_to_mm: float = Field(2.0, ge=0, le=20, description="final pinch height above the sheet")
     max_looks: int = Field(40, gt=0, description="camera looks before giving up")
-    flatten_mm: float = Field(35.0, ge=0, le=80, description="nail presses the flap this far in")
+    flatten_mm: float = Field(0.0, ge=0, le=80, description="nail presses the flap this far in")
     flatten_force_n: float = Field(0.5, ge=0, le=3, description="force of that press")
 
 

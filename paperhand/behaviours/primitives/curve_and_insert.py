@@ -22,7 +22,7 @@ from paperhand.robots.interface import ImpedanceSetpoint
 
 class CurveAndInsertParams(FoldParams):
     press_force_n: float = Field(1.5, gt=0, le=5, description="force of both fingers")
-    hold_force_n: float = Field(2.5, gt=0, le=5, description="force of the holding finger")
+    hold_force_n: float = Field(4.0, gt=0, le=6, description="force of the holding finger")
     slide_mm: float = Field(4.0, ge=0, le=20, description="slide of the edge toward `onto`")
     lift_mm: float = Field(10.0, gt=0, le=40, description="lift that proves the catch")
     speed_mm_s: float = Field(15.0, gt=0, le=100, description="slide and lift speed")

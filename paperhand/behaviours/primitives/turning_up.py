@@ -20,7 +20,7 @@ from paperhand.behaviours.registry import primitive
 
 class TurningUpParams(FoldParams):
     speed_deg_s: float = Field(40.0, gt=0, le=180, description="angular speed about the crease")
-    end_height_mm: float = Field(12.0, gt=0, le=60, description="corner height at the end")
+    end_height_mm: float = Field(6.0, gt=0, le=60, description="corner height at the end")
 
 
 @primitive("turning_up", TurningUpParams, robots=DUAL_ARM, label=fold_label)

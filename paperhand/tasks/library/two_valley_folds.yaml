@@ -6,7 +6,7 @@ description: >
 robot: dual-arm
 world:
   name: origami-table
-  with: {}
+  with: {fold: [B, D]}   # the corners whose ground-truth distance is reported
 sheet:
   size_mm: [150, 150]
   points: {A: [0, 0], B: [150, 0], C: [150, 150], D: [0, 150]}

@@ -1,0 +1,34 @@
+"""The origami table: registered, randomised by seed, and its camera locates the markers."""
+
+import numpy as np
+
+from paperhand.perception.corners import CornerTracker
+from paperhand.sheet import SheetSpec
+from paperhand.world.catalog import worlds
+from paperhand.world.origami import OrigamiParams, build
+from paperhand.world.paper_sheet import marker_squares
+
+
+def test_world_is_registered_for_the_dual_arm():
+    spec = worlds()["origami-table"]
+    assert spec.robot == "dual-arm" and spec.params is OrigamiParams
+
+
+def test_camera_finds_every_marker_within_a_millimetre_and_a_half():
+    sheet = SheetSpec.square()
+    world = build(OrigamiParams(), sheet, seed=3)
+    try:
+        assert abs(world.yaw) <= np.radians(5) and np.abs(world.offset).max() <= 0.010
+        seen = CornerTracker(sheet.markers).update(world.robot.camera_frame("overhead"))
+        c, s = np.cos(world.yaw), np.sin(world.yaw)
+        rotation = np.array([[c, -s], [s, c]])
+        for point, (x0, y0, x1, y1) in marker_squares(sheet).items():
+            centre_sheet = np.array([(x0 + x1) / 2 - 75, (y0 + y1) / 2 - 75]) / 1000
+            truth = world.offset + rotation @ centre_sheet
+            error_mm = np.linalg.norm(seen[point].position[:2] - truth) * 1000
+            assert error_mm < 1.5, (point, error_mm)
+        metrics = world.metrics()
+        assert metrics["fold"] == "C->A" and abs(metrics["corner_error_mm"] - 212.1) < 0.5
+        assert metrics["crease_line_edges"] == 16 and metrics["creased_edges"] == 0
+    finally:
+        world.close()
