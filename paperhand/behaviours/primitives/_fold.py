@@ -15,13 +15,14 @@ from dataclasses import dataclass
 
 import numpy as np
 from py_trees.common import Status
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, model_validator
 
 from paperhand.behaviours.base import Primitive
 from paperhand.behaviours.origami_vision import look
 from paperhand.behaviours.registry import PointName
 from paperhand.params import Params
 from paperhand.perception.corners import CornerEstimate
+from paperhand.sheet import SheetSpec
 
 DUAL_ARM = ("dual-arm",)
 MARKER_INSET_M = 0.010
@@ -34,9 +35,16 @@ class FoldParams(Params):
     onto: PointName = Field(description="the point it must land on")
 
     @model_validator(mode="after")
-    def _distinct(self) -> FoldParams:
+    def _foldable(self, info: ValidationInfo) -> FoldParams:
         if self.bring == self.onto:
             raise ValueError(f"cannot fold {self.bring} onto itself: the crease is undefined")
+        sheet = (info.context or {}).get("sheet")
+        if isinstance(sheet, SheetSpec):
+            w, h = sheet.size_mm
+            for name in (self.bring, self.onto):
+                x, y = sheet.points.get(name, (0.0, 0.0))
+                if not (0.0 <= x <= w and 0.0 <= y <= h):
+                    raise ValueError(f"{name} lies outside the sheet: no flat fold brings it there")
         return self
 
 
