@@ -14,8 +14,6 @@ from collections import defaultdict
 from collections.abc import Callable
 from typing import Any
 
-import mujoco
-
 import paperhand.perception.corners as corners
 from paperhand.session import run
 from paperhand.world import origami_robot
@@ -59,6 +57,8 @@ class _Physics:
     """The mujoco module with a timed ``mj_step``."""
 
     def __getattr__(self, name: str) -> Any:
+        import mujoco  # after paperhand has chosen the GL backend
+
         value = getattr(mujoco, name)
         return _timed("physics", value) if name == "mj_step" else value
 

@@ -13,6 +13,7 @@ from paperhand.behaviours.primitives._fold import (
     HOLD,
     PINCH,
     PRESS,
+    FoldGeometry,
     FoldParams,
     ScriptedPrimitive,
     fold_label,
@@ -38,10 +39,10 @@ class ApplyFoldParams(FoldParams):
 class ApplyFold(ScriptedPrimitive):
     """Press the fold flat and along its crease under impedance control, then let go.
 
-    The pinch presses the corner onto its target, pinning both layers, and the holding finger
-    slides out from under the flap; the nail comes down on the loop short of the crease,
-    flattens it toward the crease, strokes the whole crease, and lifts. Then the pinch opens
-    and slides out.
+    The pinch presses the corner onto its target while the holding finger keeps the fixed part
+    down; the nail comes down on the loop short of the crease, flattens it toward the crease,
+    strokes the whole crease, and lifts. Then the holding finger slides out from under the
+    flap, and the pinch opens and slides out.
     """
 
     max_duration_s = 40.0
@@ -60,14 +61,6 @@ class ApplyFold(ScriptedPrimitive):
         if p.hold_force_n > 0:
             self._command(PINCH, pinch * [1, 1, 0] + up(geometry.table_z + 0.0065))
             self.robot.set_impedance(PINCH, ImpedanceSetpoint(target_force_n=p.hold_force_n))
-        yield from self.wait(0.3)
-        hold = self.robot.fingertip_pose(HOLD).position.copy()
-        self.robot.set_impedance(HOLD, None)
-        out = np.r_[-geometry.toward * 0.06, 0.0]
-        yield from self.move({HOLD: hold + up(0.002)}, 10.0)
-        yield from self.move({HOLD: hold + out + up(0.002)}, 20.0)
-        yield from self.move({HOLD: hold + out + up(0.05)}, 40.0)
-        self.robot.release_fingertip(HOLD)
         half = geometry.reach_m - p.end_margin_mm / 1000.0
         before = -p.loop_start_mm / 1000.0
         self.robot.set_impedance(PRESS, None)
@@ -85,6 +78,7 @@ class ApplyFold(ScriptedPrimitive):
         force = float(self.robot.fingertip_force(PRESS)[2])
         self.robot.set_impedance(PRESS, None)
         yield from self.move({PRESS: geometry.point(on_crease, 0.0, 0.06)}, 40.0)
+        yield from self._holder_leaves(geometry)
         self.robot.set_impedance(PINCH, None)
         self.robot.set_grip(PINCH, False)
         pinch = self.robot.fingertip_pose(PINCH).position.copy()
@@ -92,3 +86,14 @@ class ApplyFold(ScriptedPrimitive):
         yield from self.move({PINCH: pinch + out}, 15.0)
         yield from self.move({PINCH: pinch + out + up(0.05)}, 30.0, settle_s=0.5)
         self.feedback_message = f"crease pressed, last force {force:.2f} N"
+
+    def _holder_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
+        """The holding finger slides out from under the flap once the crease holds the fold
+        (earlier, the uncreased fixed half would spring over)."""
+        hold = self.robot.fingertip_pose(HOLD).position.copy()
+        self.robot.set_impedance(HOLD, None)
+        out = np.r_[-geometry.toward * 0.06, 0.0]
+        yield from self.move({HOLD: hold + up(0.002)}, 10.0)
+        yield from self.move({HOLD: hold + out + up(0.002)}, 20.0)
+        yield from self.move({HOLD: hold + out + up(0.05)}, 40.0)
+        self.robot.release_fingertip(HOLD)
