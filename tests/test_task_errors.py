@@ -291,3 +291,23 @@ def test_a_bad_decoration_does_not_hide_errors_in_the_step(write, load):
     found = errors_of(load, path)
     assert any(":12:12: error: 'do' node: retry:" in e for e in found)
     assert any("unknown point 'E'" in e for e in found)
+
+
+def test_folding_a_point_onto_itself_is_refused_with_the_call_site(write, load):
+    text = """\
+        schema: paperhand/task@1
+        name: same
+        robot: dual-arm
+        world: {name: origami-table}
+        sheet:
+          size_mm: [150, 150]
+          points: {A: [0, 0], B: [150, 0], C: [150, 150], D: [0, 150], Z: [150, 150]}
+        include: ["paperhand:folds.yaml"]
+        steps:
+          - do: valley_fold
+            with: {bring: C, onto: Z}
+        """
+    path = write(text, header=False)
+    found = errors_of(load, path)
+    assert found and all("C and Z are the same point of the sheet" in e for e in found)
+    assert all(f"in macro 'valley_fold' called at {path}:10:9" in e for e in found)

@@ -8,7 +8,7 @@ Recursion is an error that shows the cycle.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from paperhand.tasks.catalog import Catalog
@@ -59,7 +59,7 @@ class NodeExpander:
         self.points = points
         self.context = context
         self.report = report
-        self.conditions = ConditionParser(catalog, robot, context, report)
+        self.conditions = ConditionParser(catalog, robot, context, lambda d: self.report(d))
 
     def nodes(self, raw: Any, mark: Mark, scope: Scope, *, single_ok: bool = False) -> list[NodeIR]:
         if single_ok and isinstance(raw, dict):
@@ -185,7 +185,18 @@ class NodeExpander:
         label = "→".join(points) if points else ",".join(
             str(bindings[n].value) for n in list(macro.model.params)[:2])
         title = f"{macro.name}[{label}]" if label else macro.name
-        children = self.nodes(body, macro.mark, Scope((*scope.stack, macro.name), title))
+        outer = self.report
+
+        def from_call(diagnostic: Diagnostic) -> None:
+            where = f"in macro '{macro.name}' called at {name_mark}"
+            outer(replace(diagnostic, hint=f"{diagnostic.hint}; {where}" if diagnostic.hint
+                          else where))
+
+        self.report = from_call
+        try:
+            children = self.nodes(body, macro.mark, Scope((*scope.stack, macro.name), title))
+        finally:
+            self.report = outer
         if not children:
             return None
         return NodeIR("sequence", scope.named(title) if scope.prefix else title, name_mark, children)

@@ -85,7 +85,8 @@ def _load(path: str, catalog: Catalog, overrides: dict[str, str], report: _Colle
         report(Diagnostic(doc.value_marks["robot"], f"unknown robot '{robot}'",
                           hint=did_you_mean(robot, catalog.robots)))
     sheet = _sheet(doc, catalog, report)
-    context = {"points": set(sheet.points) if sheet else None, "colours": catalog.colours or None}
+    context = {"points": set(sheet.points) if sheet else None, "colours": catalog.colours or None,
+               "sheet": sheet}
     world_params = _world(doc, catalog, robot, context, report)
     macros: dict[str, Macro] = {}
     collect_macros(doc, path, macros, report)

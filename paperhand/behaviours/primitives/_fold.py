@@ -40,6 +40,9 @@ class FoldParams(Params):
             raise ValueError(f"cannot fold {self.bring} onto itself: the crease is undefined")
         sheet = (info.context or {}).get("sheet")
         if isinstance(sheet, SheetSpec):
+            if sheet.points.get(self.bring) == sheet.points.get(self.onto) is not None:
+                raise ValueError(f"{self.bring} and {self.onto} are the same point of the sheet: "
+                                 "the crease is undefined")
             w, h = sheet.size_mm
             for name in (self.bring, self.onto):
                 x, y = sheet.points.get(name, (0.0, 0.0))
