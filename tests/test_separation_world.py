@@ -142,3 +142,18 @@ def test_frames_an_observer_renders_do_not_change_the_image_noise():
     )
     assert watched_context.signals["vision_frames"] == 1
     assert watched.metrics()["camera_frames_rendered"] == 4
+
+
+def test_a_contact_margin_spaces_the_cards_without_a_jolt():
+    frictions = (0.35,) * (STACK.count - 1)
+    world = build(
+        CardStackParams(friction_values=frictions, card_contact_margin_mm=0.1), STACK, seed=0
+    )
+    bodies = world.truth.bodies
+    before = world.data.xpos[bodies].copy()
+    for _ in range(10):
+        world.robot.advance()
+    moved = np.linalg.norm(world.data.xpos[bodies] - before, axis=1)
+    assert moved.max() < 2e-4, moved
+    gaps = np.diff(world.data.xpos[bodies] @ world.geometry.normal)
+    assert np.allclose(-gaps, 0.3e-3, atol=0.05e-3), gaps

@@ -56,6 +56,9 @@ class CardStackParams(Params):
         12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"
     )
     timestep_s: float = Field(0.00025, gt=0.0, le=0.002, description="0.5 ms lets cards swap")
+    card_contact_margin_mm: float = Field(
+        0.0, ge=0.0, le=0.5, description="card–card contacts act this far apart"
+    )
     camera_width_px: int = Field(200, ge=32, le=1280)
     camera_height_px: int = Field(24, ge=8, le=960)
     camera_distance_mm: float = Field(80.0, gt=20.0)
@@ -148,6 +151,7 @@ class CardStackWorld(SimWorld):
             stagger=params.stagger_mm / 1000.0,
             marker_width=params.stagger_mm / 1000.0,
             floor_overhang=params.floor_overhang_mm / 1000.0,
+            contact_margin=params.card_contact_margin_mm / 1000.0,
         )
         self.frictions = draw_frictions(params, count, rng)
         mm_per_px = params.camera_view_mm / params.camera_width_px
@@ -183,7 +187,9 @@ class CardStackWorld(SimWorld):
             },
             cameras={
                 "stack": CameraSpec(
-                    params.camera_width_px, params.camera_height_px, _image_effects(params, seed, "stack")
+                    params.camera_width_px,
+                    params.camera_height_px,
+                    _image_effects(params, seed, "stack"),
                 )
             },
         )

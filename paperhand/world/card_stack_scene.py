@@ -44,6 +44,15 @@ class StackGeometry:
     marker_width: float
     floor_overhang: float
     """How far the floor reaches past the leading edge."""
+    contact_margin: float = 0.0
+    """Card–card contacts act this far apart (MuJoCo pair margin): thicker for collisions."""
+
+    @property
+    def back_offset(self) -> float:
+        """normal · p of the last card's back face."""
+        return (
+            self.front_offset - self.count * self.thickness - (self.count - 1) * self.contact_margin
+        )
 
     @property
     def d(self) -> np.ndarray:
@@ -70,7 +79,7 @@ class StackGeometry:
     def card_centre(self, i: int) -> np.ndarray:
         t = self.thickness
         z = 0.5 * self.height * np.cos(self.lean) + 0.5 * t * np.sin(self.lean) + 2e-5
-        offset = self.front_offset - (i + 0.5) * t
+        offset = self.front_offset - (i + 0.5) * t - i * self.contact_margin
         n = (offset - z * np.sin(self.lean)) / np.cos(self.lean)
         along = self.leading_d - 0.5 * self.length - i * self.stagger
         return along * self.d + n * self.n + np.array([0.0, 0.0, z])
@@ -115,7 +124,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
     # back wall: a leaned plate behind the last card, from the side wall to just before the edge
     wall_from, wall_to = back_rear - side_t, g.leading_d - 0.004
     wall_mid = 0.5 * (wall_from + wall_to)
-    back_offset = g.front_offset - g.count * g.thickness - 0.5 * wall_t - 1e-5
+    back_offset = g.back_offset - 0.5 * wall_t - 1e-5
     z = 0.032 * np.cos(g.lean)
     n = (back_offset - z * np.sin(g.lean)) / np.cos(g.lean)
     wall_pos = wall_mid * g.d + n * g.n + np.array([0, 0, z])
@@ -148,7 +157,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
         rgba="0.2 0.2 0.22 1" {CASE_CONTYPE}/>"""
 
 
-def _pairs(frictions: np.ndarray, solref: float) -> str:
+def _pairs(frictions: np.ndarray, solref: float, margin: float) -> str:
     """One pair per interface; cards two apart also collide (where the card between is
     absent), with the mean friction, so that no card can pass through another."""
     pairs = [(i, i + 1, mu) for i, mu in enumerate(frictions)]
@@ -156,7 +165,8 @@ def _pairs(frictions: np.ndarray, solref: float) -> str:
     pairs += [(i, i + 2, mean) for i in range(len(frictions) - 1)]
     return "\n".join(
         f'    <pair geom1="card{i}" geom2="card{j}" condim="3" '
-        f'friction="{mu:.6g} {mu:.6g} 0.005 0.0001 0.0001" solref="{solref:.6g} {DAMPRATIO}"/>'
+        f'friction="{mu:.6g} {mu:.6g} 0.005 0.0001 0.0001" solref="{solref:.6g} {DAMPRATIO}" '
+        f'margin="{margin:.6g}"/>'
         for i, j, mu in pairs
     )
 
@@ -222,7 +232,7 @@ def scene_xml(
 {_cards(g, quat)}
   </worldbody>
   <contact>
-{_pairs(frictions, 2 * timestep)}
+{_pairs(frictions, 2 * timestep, g.contact_margin)}
   </contact>
   <actuator>
 {senoo_hand.hand_actuators()}

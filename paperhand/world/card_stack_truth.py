@@ -26,7 +26,7 @@ class StackTruth:
         self.x_thd = geometry.rest_rear_d(0) + x_thd_mm / 1000.0
         self.out_at: dict[int, float] = {}
         self.max_past_thd = 0
-        self.wall_offset = geometry.front_offset - geometry.count * geometry.thickness
+        self.wall_offset = geometry.back_offset
 
     def _rear_and_lead(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         centre = data.xpos[self.bodies]

@@ -3,18 +3,22 @@ name: sheet-separation-fast
 description: >
   The faster strategy Senoo et al. propose in §6.2, as far as it helped in simulation: the
   trajectory switches with the overlap state. While at most one sheet is past x_thd the feed
-  finger strokes faster (ω 12π instead of 8π); on overlap it stops on the next stroke
-  boundary and the return finger makes Table 1 strokes until one sheet remains. An earlier
-  x_thd, longer strokes and leaving a stroke at once are parameters to try; they were slower
-  or less safe here (docs/sheet-separation.md). Written only with the task language.
+  finger makes long strokes (MP amplitude 0.18 rad instead of Table 1's 0.10, with the hand
+  pressing the stack 0.5 mm instead of 2.5 mm so that the longer stroke does not press
+  harder); on overlap it stops on the next stroke boundary and the return finger makes
+  Table 1 strokes until one sheet remains. Card–card contacts act 0.2 mm apart, so that the
+  harder strokes cannot push a card through its neighbour. Written only with the task language.
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
   x_thd_mm: {type: number, default: 12.0}
-  fast_omega_rad_s: {type: number, default: 37.699}
+  feed_mp_amplitude_rad: {type: number, default: 0.18}
+  feed_omega_rad_s: {type: number, default: 25.133}
   return_omega_rad_s: {type: number, default: 25.133}
+  press_depth_mm: {type: number, default: 0.5}
+  card_contact_margin_mm: {type: number, default: 0.2}
   finish_stroke_on_overlap: {type: boolean, default: true}
 world:
   name: card-stack
@@ -23,6 +27,8 @@ world:
     friction_spread: "${mu_spread}"
     friction_distribution: uniform
     truth_x_thd_mm: "${x_thd_mm}"
+    press_depth_mm: "${press_depth_mm}"
+    card_contact_margin_mm: "${card_contact_margin_mm}"
 stack:
   size_mm: [91, 55]
   count: 20
@@ -34,7 +40,7 @@ steps:
       - name: one sheet
         repeat:
           - fallback:
-              - name: fast strokes while one sheet at most is past x_thd
+              - name: long strokes while one sheet at most is past x_thd
                 guard:
                   all:
                     - {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
@@ -43,7 +49,8 @@ steps:
                   - do: feed
                     with:
                       strokes: 1000
-                      omega_rad_s: "${fast_omega_rad_s}"
+                      mp_amplitude_rad: "${feed_mp_amplitude_rad}"
+                      omega_rad_s: "${feed_omega_rad_s}"
                       finish_stroke: "${finish_stroke_on_overlap}"
               - check: top_sheet_separated
               - name: return until one remains
