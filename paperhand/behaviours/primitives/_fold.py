@@ -102,6 +102,10 @@ def fold_geometry(seen: dict[str, CornerEstimate], bring: str, onto: str) -> Fol
     return FoldGeometry(mid, toward, along, reach, b, o, seen[onto].position, table_z)
 
 
+class FoldNotMeasured(Exception):
+    """A fold primitive ran before ``initial_positioning`` measured the fold."""
+
+
 class ScriptedPrimitive(Primitive):
     """A primitive written as a generator: each ``yield`` waits one tick (one decision)."""
 
@@ -113,6 +117,8 @@ class ScriptedPrimitive(Primitive):
             outcome = next(self._script)
         except StopIteration:
             return self.succeed(self.feedback_message)
+        except FoldNotMeasured as missing:
+            return self.fail(str(missing))
         return outcome if isinstance(outcome, Status) else Status.RUNNING
 
     def script(self) -> Iterator[Status | None]:
@@ -124,6 +130,13 @@ class ScriptedPrimitive(Primitive):
     def geometry(self) -> FoldGeometry | None:
         found = self.context.memory.get("fold")
         return found if isinstance(found, FoldGeometry) else None
+
+    def measured_fold(self) -> FoldGeometry:
+        """The fold that ``initial_positioning`` measured; the primitive fails without one."""
+        found = self.geometry()
+        if found is None:
+            raise FoldNotMeasured("no fold measured; run initial_positioning first")
+        return found
 
     def move(
         self, tips: dict[str, np.ndarray], speed_mm_s: float, settle_s: float = 0.05

@@ -45,10 +45,7 @@ class AdjustCorners(ScriptedPrimitive):
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
-        geometry = self.geometry()
-        if geometry is None:
-            yield self.fail("no fold measured; run initial_positioning first")
-            return
+        geometry = self.measured_fold()
         target = self.robot.fingertip_pose(PINCH).position.copy()
         if p.flatten_mm > 0:
             yield from self._flatten(target, geometry)

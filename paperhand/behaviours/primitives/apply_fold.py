@@ -49,10 +49,7 @@ class ApplyFold(ScriptedPrimitive):
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
-        geometry = self.geometry()
-        if geometry is None:
-            yield self.fail("no fold measured; run initial_positioning first")
-            return
+        geometry = self.measured_fold()
         setpoint = ImpedanceSetpoint(
             target_force_n=p.press_force_n, mass=p.mass_kg, damping=p.damping_ns_m,
             stiffness=p.stiffness_n_m,

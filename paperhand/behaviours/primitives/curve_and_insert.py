@@ -41,10 +41,7 @@ class CurveAndInsert(ScriptedPrimitive):
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
-        geometry = self.geometry()
-        if geometry is None:
-            yield self.fail("no fold measured; run initial_positioning first")
-            return
+        geometry = self.measured_fold()
         catch, hold = self.context.memory["catch"], self.context.memory["hold"]
         z = geometry.table_z + 0.0065
         yield from self.move({HOLD: hold * [1, 1, 0] + up(z)}, p.speed_mm_s)

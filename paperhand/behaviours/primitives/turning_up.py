@@ -36,10 +36,7 @@ class TurningUp(ScriptedPrimitive):
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
-        geometry = self.geometry()
-        if geometry is None:
-            yield self.fail("no fold measured; run initial_positioning first")
-            return
+        geometry = self.measured_fold()
         start = self.robot.fingertip_pose(PINCH).position
         radius = float((start[:2] - geometry.mid) @ geometry.toward)
         height0 = start[2] - geometry.table_z
