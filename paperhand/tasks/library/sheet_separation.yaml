@@ -5,6 +5,8 @@ description: >
   of a standing stack forward; when the camera sees two or more past x_thd it stops on a stroke
   boundary, pressing the top card, and the return finger strokes the others back until one
   remains; feeding goes on until the top card drops off the stack. Repeated sheet by sheet.
+  Physics at 0.5 ms, with card-card contacts acting 0.2 mm apart so that no card passes
+  through its neighbour at that step (docs/sheet-separation.md).
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
@@ -16,6 +18,8 @@ world:
     friction_mu0: "${mu0}"
     friction_spread: "${mu_spread}"
     friction_distribution: uniform
+    timestep_s: 0.0005
+    card_contact_margin_mm: 0.2
 stack:
   size_mm: [91, 55]
   count: 20
