@@ -9,10 +9,10 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import doubles  # noqa: E402  (registers the test-only behaviours)
+import doubles
 
-from paperhand.tasks.graph import TaskGraph  # noqa: E402
-from paperhand.tasks.load import load_task  # noqa: E402
+from paperhand.tasks.graph import TaskGraph
+from paperhand.tasks.load import load_task
 
 HEADER = """\
 schema: paperhand/task@1
