@@ -9,7 +9,7 @@ description: >
   through its neighbour at that step (docs/sheet-separation.md).
 robot: senoo-hand
 params:
-  sheets: {type: integer, default: 7}
+  sheets: {type: integer, default: 5}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
 world:
@@ -49,4 +49,4 @@ steps:
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
-timeout_s: 60
+timeout_s: 120

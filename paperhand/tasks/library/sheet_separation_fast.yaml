@@ -10,7 +10,7 @@ description: >
   harder strokes cannot push a card through its neighbour. Written only with the task language.
 robot: senoo-hand
 params:
-  sheets: {type: integer, default: 7}
+  sheets: {type: integer, default: 5}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
   x_thd_mm: {type: number, default: 12.0}
@@ -63,4 +63,4 @@ steps:
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
-timeout_s: 60
+timeout_s: 120
