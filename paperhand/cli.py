@@ -28,9 +28,6 @@ app = typer.Typer(
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 out = Console(highlight=False, soft_wrap=True)
 
-EXIT = {"SUCCESS": 0, "FAILURE": 1, "INVALID": 2, "ERROR": 3}
-
-
 def die(message: str, code: int = 2) -> NoReturn:
     err.print(f"paperhand: {message}", markup=False)
     raise typer.Exit(code)

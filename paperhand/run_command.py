@@ -8,6 +8,7 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
+from paperhand.tasks.diagnostics import TaskFileError
 from paperhand.tasks.observer import RunObserver
 
 EXIT = {"SUCCESS": 0, "FAILURE": 1, "INVALID": 2, "ERROR": 3}
@@ -63,7 +64,7 @@ def run_command(
     task: str, seed: int, out_dir: Path | None, overrides: dict[str, str], *, trace: bool,
     live: bool, video: Path | None, video_camera: str | None, video_fps: float,
 ) -> int:
-    from paperhand.session import TaskNotFound, load, run
+    from paperhand.session import TaskNotFound, base_result, load, run, write_result
 
     err = Console(stderr=True, highlight=False)
     out = Console(highlight=False)
@@ -72,14 +73,10 @@ def run_command(
     except TaskNotFound as error:
         err.print(f"paperhand: {error}", markup=False)
         return 2
-    except Exception as error:  # TaskFileError: printed in full, no traceback
-        from paperhand.tasks.diagnostics import TaskFileError
-
-        if not isinstance(error, TaskFileError):
-            raise
+    except TaskFileError as error:
         err.print(str(error), markup=False)
         if out_dir is not None:
-            run(task, seed, out_dir, overrides)  # records the INVALID result
+            write_result(out_dir, base_result(task, seed, "INVALID", str(error)))
         return 2
     directory = out_dir or Path("runs") / f"{graph.name}-seed{seed}"
     if (trace or video) and out_dir is None:

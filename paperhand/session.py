@@ -127,7 +127,6 @@ def run(
             watcher.finished(result)
         if world is not None:
             world.close()
-    result["wall_time_s"] = time.perf_counter() - wall_start
     if out_dir is not None:
         write_result(out_dir, result)
     return result
