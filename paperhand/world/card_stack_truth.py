@@ -27,13 +27,23 @@ class StackTruth:
         self.out_at: dict[int, float] = {}
         self.max_past_thd = 0
         self.wall_offset = geometry.back_offset
+        self._d, self._n, self._normal = geometry.d, geometry.n, geometry.normal
+        count = geometry.count
+        # card pairs one and two apart, in the order the tunnelling check reports them
+        self._pair_i = np.array([i for gap in (1, 2) for i in range(count - gap)], dtype=int)
+        self._pair_j = np.array([i + gap for gap in (1, 2) for i in range(count - gap)], dtype=int)
 
     def _rear_and_lead(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         centre = data.xpos[self.bodies]
         axis = data.xmat[self.bodies].reshape(-1, 3, 3)[:, :, 0]
         half = 0.5 * self.g.length * axis
-        ends = np.stack([(centre - half) @ self.g.d, (centre + half) @ self.g.d], axis=1)
+        ends = np.stack([(centre - half) @ self._d, (centre + half) @ self._d], axis=1)
         return ends.min(axis=1), ends.max(axis=1)
+
+    def _inside(self) -> np.ndarray:
+        inside = np.ones(self.g.count, dtype=bool)
+        inside[list(self.out_at)] = False
+        return inside
 
     def watch(self, model: mujoco.MjModel, data: mujoco.MjData) -> str | None:
         centre = data.xpos[self.bodies]
@@ -42,25 +52,35 @@ class StackTruth:
             k = int(np.argmax(far | (centre[:, 2] < -0.15) | (centre[:, 2] > 0.3)))
             return f"card {k} ejected from the scene (at {np.round(centre[k], 3).tolist()} m)"
         rear, lead = self._rear_and_lead(data)
-        inside = np.array([i not in self.out_at for i in range(self.g.count)])
-        offsets = centre @ self.g.normal
+        inside = self._inside()
+        offsets = centre @ self._normal
         through = inside & (offsets < self.wall_offset - 0.003) & (centre[:, 2] > 0.0)
         if through.any():
             return f"card {int(np.argmax(through))} tunnelled through the case wall"
         crossed = self._crossed(data, rear, lead, inside)
         if crossed:
             return crossed
-        if inside.any():
-            for i in np.flatnonzero(inside):
-                others = inside.copy()
-                others[i] = False
-                edge = lead[others].max() if others.any() else -np.inf
-                if rear[i] > edge + 5e-4 or centre[i, 2] < -0.01:
-                    self.out_at[int(i)] = float(data.time)
-        inside = np.array([i not in self.out_at for i in range(self.g.count)])
+        for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre)):
+            self.out_at[int(i)] = float(data.time)
+        inside = self._inside()
         past = int(np.count_nonzero(inside & (rear > self.x_thd)))
         self.max_past_thd = max(self.max_past_thd, past)
         return None
+
+    @staticmethod
+    def _leaving(
+        rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, centre: np.ndarray
+    ) -> np.ndarray:
+        """Cards whose rear edge passed the leading edge of every other card still inside,
+        or that dropped off the floor."""
+        leads = np.where(inside, lead, -np.inf)
+        order = np.argsort(leads)
+        first = leads[order[-1]] if len(leads) else -np.inf
+        second = leads[order[-2]] if len(leads) > 1 else -np.inf
+        edge = np.full(len(leads), first)
+        if len(leads):
+            edge[order[-1]] = second
+        return (rear > edge + 5e-4) | (centre[:, 2] < -0.01)
 
     def _crossed(
         self, data: mujoco.MjData, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray
@@ -68,27 +88,27 @@ class StackTruth:
         """A card wholly in front of one it started behind, where both overlap: it tunnelled.
 
         (Touching cards sit one thickness apart; soft contacts let them sink up to ~0.3 mm
-        into each other, so only a full swap counts.)"""
+        into each other, so only a full swap counts.) Pairs one and two apart are checked."""
+        i, j = self._pair_i, self._pair_j
+        low, high = np.maximum(rear[i], rear[j]), np.minimum(lead[i], lead[j])
+        checked = inside[i] & inside[j] & (high - low >= 0.01)
+        if not checked.any():
+            return None
+        i, j, low, high = i[checked], j[checked], low[checked], high[checked]
+        probe = 0.5 * (low + high)[:, None] * self._d + np.array([0.0, 0.0, 0.5 * self.g.height])
         centre = data.xpos[self.bodies]
         normal = data.xmat[self.bodies].reshape(-1, 3, 3)[:, :, 1]
-        for gap in (1, 2):
-            for i in range(self.g.count - gap):
-                j = i + gap
-                if not (inside[i] and inside[j]):
-                    continue
-                low, high = max(rear[i], rear[j]), min(lead[i], lead[j])
-                if high - low < 0.01:
-                    continue
-                probe = 0.5 * (low + high) * self.g.d + np.array([0.0, 0.0, 0.5 * self.g.height])
-                depth_i = self._plane_n(probe, centre[i], normal[i])
-                depth_j = self._plane_n(probe, centre[j], normal[j])
-                if depth_j > depth_i + self.g.thickness:
-                    return f"card {j} tunnelled through card {i}"
+        depth_i = self._plane_n(probe, centre[i], normal[i])
+        depth_j = self._plane_n(probe, centre[j], normal[j])
+        swapped = depth_j > depth_i + self.g.thickness
+        if swapped.any():
+            k = int(np.argmax(swapped))
+            return f"card {int(j[k])} tunnelled through card {int(i[k])}"
         return None
 
-    def _plane_n(self, probe: np.ndarray, centre: np.ndarray, normal: np.ndarray) -> float:
-        """Where a card's plane crosses the line through ``probe`` along n."""
-        return float((centre - probe) @ normal / (self.g.n @ normal))
+    def _plane_n(self, probe: np.ndarray, centre: np.ndarray, normal: np.ndarray) -> np.ndarray:
+        """Where each card's plane crosses the line through its ``probe`` along n."""
+        return np.einsum("ij,ij->i", centre - probe, normal) / (normal @ self._n)
 
     def bundles(self) -> list[list[int]]:
         events = sorted(self.out_at.items(), key=lambda kv: kv[1])
