@@ -12,6 +12,7 @@ from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.primitives.feed import Feed, FeedParams
 from paperhand.behaviours.primitives.return_ import Return, ReturnParams
 from paperhand.behaviours.stack_vision import StackCamera
+from paperhand.perception import marker_count
 from paperhand.sheet import SheetSpec
 from paperhand.world.card_stack import CardStackParams, build
 
@@ -88,6 +89,18 @@ def test_watchdog_names_an_ejected_card():
     assert "card 2 ejected" in world.truth.watch(world.model, data)
 
 
+@pytest.mark.parametrize(("card", "behind"), [(1, 0), (5, 4)])
+def test_watchdog_names_a_card_that_swapped_through_another(card, behind):
+    world, _ = _world(())
+    data = mujoco.MjData(world.model)
+    data.qpos[:] = world.data.qpos
+    adr = world.model.joint(f"card{card}").qposadr[0]
+    data.qpos[adr : adr + 3] += 1.6e-3 * world.geometry.normal  # in front of card `behind`
+    mujoco.mj_forward(world.model, data)
+    assert world.truth.watch(world.model, data) == f"card {card} tunnelled through card {behind}"
+    assert world.truth.watch(world.model, world.data) is None
+
+
 @pytest.mark.parametrize("bad", [(0.3,) * 18, (0.3,) * 20])
 def test_friction_values_must_match_the_stack(bad):
     with pytest.raises(ValueError):
@@ -157,3 +170,35 @@ def test_a_contact_margin_spaces_the_cards_without_a_jolt():
     assert moved.max() < 2e-4, moved
     gaps = np.diff(world.data.xpos[bodies] @ world.geometry.normal)
     assert np.allclose(-gaps, 0.3e-3, atol=0.05e-3), gaps
+
+
+def test_coarse_meshes_leave_the_stack_image_unchanged():
+    """The stack camera's coarse tessellation draws the picture the default one draws."""
+    world, context = _world((0.5, 0.2))
+    fine = mujoco.Renderer(world.model, 24, 200)
+    feed = Feed("feed", FeedParams(strokes=4))
+    feed.setup(context=context)
+    counts = []
+    for tick in range(1, 241):
+        feed.tick_once()
+        world.robot.advance()
+        if tick % 40:
+            continue
+        frame = world.robot.camera_frame("stack")
+        fine.update_scene(world.data, camera="stack")
+        fine.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+        reference = fine.render()
+        differ = np.abs(frame.rgb.astype(int) - reference.astype(int)).max(axis=-1) > 8
+        assert differ.mean() < 0.005, (tick, int(differ.sum()))
+        cal = marker_count.calibration_from_pinhole(
+            frame.intrinsics.fx, frame.intrinsics.cx, 80.0, 45.0, 1.5, -1
+        )
+        counts.append(
+            (
+                marker_count.sheets_past(frame.rgb, cal, 12.0),
+                marker_count.sheets_past(reference, cal, 12.0),
+            )
+        )
+    fine.close()
+    assert all(a == b for a, b in counts), counts
+    assert counts[0][0] == 0 and counts[-1][0] == 2, counts  # the states span 0 to 2 sheets

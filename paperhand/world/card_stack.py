@@ -65,6 +65,9 @@ class CardStackParams(Params):
     camera_view_mm: float = Field(110.0, gt=10.0, description="width seen on the cards")
     camera_axis_x_mm: float = Field(45.0, description="optical axis, past the rest rear edge")
     camera_band_height_mm: float = Field(40.0, gt=5.0, description="band centre on the card")
+    camera_coarse_meshes: bool = Field(
+        True, description="stack camera: round geoms coarse, box faces one quad (same image)"
+    )
     image_noise_std: float = Field(0.0, ge=0.0, le=80.0, description="grey levels, Gaussian")
     exposure: float = Field(1.0, gt=0.0, le=4.0, description="multiplies the image")
 
@@ -190,6 +193,7 @@ class CardStackWorld(SimWorld):
                     params.camera_width_px,
                     params.camera_height_px,
                     _image_effects(params, seed, "stack"),
+                    coarse_meshes=params.camera_coarse_meshes,
                 )
             },
         )

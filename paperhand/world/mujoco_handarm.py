@@ -29,6 +29,10 @@ from paperhand.robots.interface import (
 )
 from paperhand.robots.pd import PDGains, pd_torque
 
+COARSE_MESHES = (4, 2, 1)
+"""(numslices, numstacks, numquads) of a camera with ``coarse_meshes``: the render context
+builds its geometry from these when it is made."""
+
 
 @dataclass(frozen=True)
 class CameraSpec:
@@ -36,6 +40,10 @@ class CameraSpec:
     height: int
     post: Callable[[np.ndarray, float], np.ndarray] | None = None
     """Image effects (noise, exposure) applied to each rendered frame: (rgb, time) -> rgb."""
+    coarse_meshes: bool = False
+    """Tessellate round geoms coarsely (4 slices, 2 stacks) and draw each box face as one
+    quad. For a camera whose view holds flat-shaded boxes only, the image is the same and a
+    software-rendered frame costs about a third (docs/sheet-separation.md)."""
 
 
 @dataclass(frozen=True)
@@ -259,8 +267,15 @@ class MuJoCoHandArm(HandArm):
     def _renderer(self, camera: str, spec: CameraSpec) -> mujoco.Renderer:
         renderer = self._renderers.get(camera)
         if renderer is None:
-            self.model.vis.quality.offsamples = 0
-            renderer = mujoco.Renderer(self.model, spec.height, spec.width)
+            quality = self.model.vis.quality
+            quality.offsamples = 0
+            kept = (quality.numslices, quality.numstacks, quality.numquads)
+            if spec.coarse_meshes:
+                quality.numslices, quality.numstacks, quality.numquads = COARSE_MESHES
+            try:
+                renderer = mujoco.Renderer(self.model, spec.height, spec.width)
+            finally:
+                quality.numslices, quality.numstacks, quality.numquads = kept
             self._renderers[camera] = renderer
         return renderer
 
