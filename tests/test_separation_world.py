@@ -1,6 +1,8 @@
 """The card-stack world: strokes move cards only through contact friction, as the friction
 argument of Senoo et al. predicts, and the camera count agrees with ground truth."""
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import py_trees
@@ -202,3 +204,46 @@ def test_coarse_meshes_leave_the_stack_image_unchanged():
     fine.close()
     assert all(a == b for a, b in counts), counts
     assert counts[0][0] == 0 and counts[-1][0] == 2, counts  # the states span 0 to 2 sheets
+
+
+def _follower_world(count, force):
+    stack = dataclasses.replace(STACK, count=count)
+    params = CardStackParams(friction_values=(0.35,) * (count - 1), follower_force_n=force)
+    world = build(params, stack, seed=0)
+    return world, RunContext(robot=world.robot, sheet=stack)
+
+
+def _offsets(world):
+    return world.data.xpos[world.truth.bodies] @ world.geometry.normal
+
+
+@pytest.mark.parametrize("force", [0.0, 0.2])
+def test_the_follower_pushes_the_stack_toward_the_fingers(force):
+    """With the fingers clear, a follower moves the whole stack forward; a fixed wall does not."""
+    world, _ = _follower_world(5, force)
+    before = _offsets(world)
+    for _ in range(200):  # 1 s
+        world.robot.advance()
+    moved = _offsets(world) - before
+    if force == 0.0:
+        assert mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_JOINT, "follower") == -1
+        assert np.abs(moved).max() < 5e-5, moved
+    else:
+        travel = world.data.qpos[world.model.joint("follower").qposadr[0]]
+        assert 1e-4 < travel < 1e-3, travel
+        assert np.all(moved > 0.5 * travel), (moved, travel)
+
+
+def test_the_follower_is_a_wall_during_a_stroke():
+    world, context = _follower_world(20, 0.2)
+    adr = world.model.joint("follower").qposadr[0]
+    feed = Feed("feed", FeedParams(strokes=3))
+    feed.setup(context=context)
+    travel = []
+    while feed.status != py_trees.common.Status.SUCCESS:
+        feed.tick_once()
+        world.robot.advance()
+        travel.append(world.data.qpos[adr])
+    pressed_back = max(travel[i] - min(travel[i:]) for i in range(len(travel)))
+    assert pressed_back < 0.4e-3, pressed_back  # a 2 N press pushes it back by a fraction of a mm
+    assert context.signals["feed_ops"] == 3

@@ -21,7 +21,7 @@ from paperhand.robots import senoo_hand
 from paperhand.robots.pd import PDGains
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
-from paperhand.world.card_stack_scene import CameraRig, StackGeometry, scene_xml
+from paperhand.world.card_stack_scene import CameraRig, Follower, StackGeometry, scene_xml
 from paperhand.world.card_stack_truth import StackTruth
 from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 
@@ -56,8 +56,20 @@ class CardStackParams(Params):
         12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"
     )
     timestep_s: float = Field(0.00025, gt=0.0, le=0.002, description="0.5 ms lets cards swap")
+    impratio: float = Field(
+        10.0, ge=1.0, le=100.0, description="MuJoCo impratio: friction constraints this much stiffer"
+    )
     card_contact_margin_mm: float = Field(
         0.0, ge=0.0, le=0.5, description="card–card contacts act this far apart"
+    )
+    follower_force_n: float = Field(
+        0.0, ge=0.0, le=5.0, description="follower plate's push at the start; 0: a fixed wall"
+    )
+    follower_rate_n_per_mm: float = Field(
+        0.01, gt=0.0, le=10.0, description="follower spring: push lost per mm travelled"
+    )
+    follower_damping_ns_per_mm: float = Field(
+        0.5, gt=0.0, le=100.0, description="follower damper: a wall during a stroke"
     )
     camera_width_px: int = Field(200, ge=32, le=1280)
     camera_height_px: int = Field(24, ge=8, le=960)
@@ -130,6 +142,14 @@ def _image_effects(p: CardStackParams, seed: int, camera: str):
     return post
 
 
+def _follower(p: CardStackParams) -> Follower | None:
+    if p.follower_force_n == 0.0:
+        return None
+    return Follower(
+        p.follower_force_n, p.follower_rate_n_per_mm * 1000.0, p.follower_damping_ns_per_mm * 1000.0
+    )
+
+
 class CardStackWorld(SimWorld):
     def __init__(self, params: CardStackParams, sheet: SheetSpec, seed: int) -> None:
         rng = np.random.default_rng(seed)
@@ -174,6 +194,8 @@ class CardStackWorld(SimWorld):
             params.timestep_s,
             params.case_friction,
             params.fingertip_friction,
+            params.impratio,
+            _follower(params),
         )
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)

@@ -117,7 +117,47 @@ def _cards(g: StackGeometry, quat: str) -> str:
     return "".join(bodies)
 
 
-def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
+@dataclass(frozen=True)
+class Follower:
+    """A plate behind the last card on a slide joint along the cards' normal, pushed toward
+    the fingers by a long spring (``force`` at the start, falling ``rate`` per metre
+    travelled) through a damper, as card dispensers keep the stack against their feed. The
+    damper makes it a wall on the time of a stroke and lets it follow the thinning stack
+    over seconds. Its track carries its weight (gravity compensated)."""
+
+    force: float
+    """N, at the start."""
+    rate: float
+    """N/m."""
+    damping: float
+    """N·s/m."""
+    mass: float = 0.02
+
+    def joint(self, travel: float) -> str:
+        return (
+            f'<joint name="follower" type="slide" axis="0 1 0" range="-0.001 {travel:.6g}" '
+            f'stiffness="{self.rate:.6g}" springref="{self.force / self.rate:.6g}" '
+            f'damping="{self.damping:.6g}" armature="0"/>'
+        )
+
+
+def _back_wall(
+    g: StackGeometry, quat: str, size: str, pos: np.ndarray, fric: str, follower: Follower | None
+) -> str:
+    geom = (
+        f'<geom name="case_wall" type="box" size="{size}" {fric} rgba="0.4 0.35 0.3 1" '
+        f"{CASE_CONTYPE}"
+    )
+    if follower is None:
+        return f'  {geom} pos="{_vec(pos)}" quat="{quat}"/>'
+    travel = g.count * (g.thickness + g.contact_margin) + 0.002
+    return f"""  <body name="follower" pos="{_vec(pos)}" quat="{quat}" gravcomp="1">
+    {follower.joint(travel)}
+    {geom} mass="{follower.mass:.6g}"/>
+  </body>"""
+
+
+def _case(g: StackGeometry, quat: str, case_friction: float, follower: Follower | None) -> str:
     back_rear = g.rest_rear_d(g.count - 1)
     wall_t, side_t = 0.003, 0.003
     fric = f'friction="{case_friction} 0.005 0.0001"'
@@ -128,6 +168,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
     z = 0.032 * np.cos(g.lean)
     n = (back_offset - z * np.sin(g.lean)) / np.cos(g.lean)
     wall_pos = wall_mid * g.d + n * g.n + np.array([0, 0, z])
+    wall_size = f"{(wall_to - wall_from) / 2:.6g} {wall_t / 2} 0.032"
     # above the fingers the wall runs on past the edge: fed cards lean on it, not fall back
     upper_from, upper_to = wall_to, g.leading_d + 0.1
     upper_half_h = 0.5 * (0.06 - UPPER_WALL_FROM_Z)
@@ -144,8 +185,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float) -> str:
     return f"""
   <geom name="case_floor" type="box" size="{(floor_to - floor_from) / 2:.6g} 0.04 0.005"
         pos="{_vec(floor_pos)}" quat="{yaw_quat}" {fric} rgba="0.35 0.3 0.25 1" {CASE_CONTYPE}/>
-  <geom name="case_wall" type="box" size="{(wall_to - wall_from) / 2:.6g} {wall_t / 2} 0.032"
-        pos="{_vec(wall_pos)}" quat="{quat}" {fric} rgba="0.4 0.35 0.3 1" {CASE_CONTYPE}/>
+{_back_wall(g, quat, wall_size, wall_pos, fric, follower)}
   <geom name="case_wall_upper" type="box"
         size="{(upper_to - upper_from) / 2:.6g} {wall_t / 2} {upper_half_h:.6g}"
         pos="{_vec(upper_pos)}" quat="{quat}" {fric} rgba="0.4 0.35 0.3 0.6" {CASE_CONTYPE}/>
@@ -210,12 +250,14 @@ def scene_xml(
     timestep: float,
     case_friction: float,
     tip_friction: float,
+    impratio: float = 10.0,
+    follower: Follower | None = None,
 ) -> str:
     quat = _vec(g.frame_quat())
     return f"""<mujoco model="card-stack">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{timestep}" integrator="implicitfast" solver="Newton" cone="elliptic"
-          impratio="10" iterations="50" ls_iterations="20"/>
+          impratio="{impratio:.6g}" iterations="50" ls_iterations="20"/>
   <visual>
     <quality shadowsize="0" offsamples="0"/>
     <map znear="0.01"/>
@@ -228,7 +270,7 @@ def scene_xml(
   <worldbody>
 {_camera(g, rig)}
 {senoo_hand.hand_body(mount, tip_friction)}
-{_case(g, quat, case_friction)}
+{_case(g, quat, case_friction, follower)}
 {_cards(g, quat)}
   </worldbody>
   <contact>
