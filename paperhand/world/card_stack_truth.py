@@ -1,10 +1,11 @@
 """Ground truth of the card stack, for metrics and tests only (never seen by behaviours).
 
 A card is *out* once its rear edge has passed the leading edge of every card still in the
-stack, or it has dropped off the case floor. Cards that come out within ``bundle_window_s``
-of each other left together: a bundle of one is a single separation, a larger one a double
-feed. The watchdog stops a run when a card is ejected from the scene or tunnels through the
-case wall.
+stack, or it has dropped off the case floor (its centre ``drop_m`` below where the cards
+stand: only a card past the floor's end sinks, and the camera may see its marker leave the
+view while it falls). Cards that come out within ``bundle_window_s`` of each other left
+together: a bundle of one is a single separation, a larger one a double feed. The watchdog
+stops a run when a card is ejected from the scene or tunnels through the case wall.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from paperhand.world.card_stack_scene import StackGeometry
 
 class StackTruth:
     bundle_window_s = 0.25
+    drop_m = 0.005
 
     def __init__(self, model: mujoco.MjModel, geometry: StackGeometry, x_thd_mm: float) -> None:
         self.g = geometry
@@ -27,6 +29,9 @@ class StackTruth:
         self.out_at: dict[int, float] = {}
         self.max_past_thd = 0
         self.wall_offset = geometry.back_offset
+        self.dropped_z = float(geometry.card_centre(0)[2]) - self.drop_m
+        follower = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "follower")
+        self._follower_qpos = int(model.jnt_qposadr[follower]) if follower >= 0 else None
         self._d, self._n, self._normal = geometry.d, geometry.n, geometry.normal
         count = geometry.count
         # card pairs one and two apart, in the order the tunnelling check reports them
@@ -54,22 +59,24 @@ class StackTruth:
         rear, lead = self._rear_and_lead(data)
         inside = self._inside()
         offsets = centre @ self._normal
-        through = inside & (offsets < self.wall_offset - 0.003) & (centre[:, 2] > 0.0)
+        wall = self.wall_offset
+        if self._follower_qpos is not None:
+            wall += float(data.qpos[self._follower_qpos])
+        through = inside & (offsets < wall - 0.003) & (centre[:, 2] > 0.0)
         if through.any():
             return f"card {int(np.argmax(through))} tunnelled through the case wall"
         crossed = self._crossed(data, rear, lead, inside)
         if crossed:
             return crossed
-        for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre)):
+        for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre[:, 2])):
             self.out_at[int(i)] = float(data.time)
         inside = self._inside()
         past = int(np.count_nonzero(inside & (rear > self.x_thd)))
         self.max_past_thd = max(self.max_past_thd, past)
         return None
 
-    @staticmethod
     def _leaving(
-        rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, centre: np.ndarray
+        self, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, height: np.ndarray
     ) -> np.ndarray:
         """Cards whose rear edge passed the leading edge of every other card still inside,
         or that dropped off the floor."""
@@ -80,7 +87,7 @@ class StackTruth:
         edge = np.full(len(leads), first)
         if len(leads):
             edge[order[-1]] = second
-        return (rear > edge + 5e-4) | (centre[:, 2] < -0.01)
+        return (rear > edge + 5e-4) | (height < self.dropped_z)
 
     def _crossed(
         self, data: mujoco.MjData, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray
