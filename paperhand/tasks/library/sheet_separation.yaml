@@ -6,20 +6,26 @@ description: >
   boundary, pressing the top card, and the return finger strokes the others back until one
   remains; feeding goes on until the top card drops off the stack. Repeated sheet by sheet.
   Physics at 0.5 ms, with card-card contacts acting 0.2 mm apart so that no card passes
-  through its neighbour at that step (docs/sheet-separation.md).
+  through its neighbour at that step, and impratio 1 (a third cheaper than 10; strokes drag
+  the same cards in 18 of 20 friction draws). A damped follower plate (0.2 N) keeps the
+  thinning stack against the fingers (docs/sheet-separation.md).
 robot: senoo-hand
 params:
-  sheets: {type: integer, default: 5}
+  sheets: {type: integer, default: 7}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
+  follower_force_n: {type: number, default: 0.2}
+  timeout_s: {type: number, default: 120}
 world:
   name: card-stack
   with:
     friction_mu0: "${mu0}"
     friction_spread: "${mu_spread}"
     friction_distribution: uniform
+    follower_force_n: "${follower_force_n}"
     timestep_s: 0.0005
     card_contact_margin_mm: 0.2
+    impratio: 1
 stack:
   size_mm: [91, 55]
   count: 20
@@ -49,4 +55,4 @@ steps:
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
-timeout_s: 120
+timeout_s: "${timeout_s}"

@@ -7,12 +7,15 @@ description: >
   pressing the stack 0.5 mm instead of 2.5 mm so that the longer stroke does not press
   harder); on overlap it stops on the next stroke boundary and the return finger makes
   Table 1 strokes until one sheet remains. Card–card contacts act 0.2 mm apart, so that the
-  harder strokes cannot push a card through its neighbour. Written only with the task language.
+  harder strokes cannot push a card through its neighbour; a damped follower plate (0.2 N) keeps
+  the thinning stack against the fingers. Written only with the task language.
 robot: senoo-hand
 params:
-  sheets: {type: integer, default: 5}
+  sheets: {type: integer, default: 7}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
+  follower_force_n: {type: number, default: 0.2}
+  timeout_s: {type: number, default: 120}
   x_thd_mm: {type: number, default: 12.0}
   feed_mp_amplitude_rad: {type: number, default: 0.18}
   feed_omega_rad_s: {type: number, default: 25.133}
@@ -26,9 +29,11 @@ world:
     friction_mu0: "${mu0}"
     friction_spread: "${mu_spread}"
     friction_distribution: uniform
+    follower_force_n: "${follower_force_n}"
     truth_x_thd_mm: "${x_thd_mm}"
     press_depth_mm: "${press_depth_mm}"
     card_contact_margin_mm: "${card_contact_margin_mm}"
+    impratio: 1
 stack:
   size_mm: [91, 55]
   count: 20
@@ -63,4 +68,4 @@ steps:
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
-timeout_s: 120
+timeout_s: "${timeout_s}"
