@@ -2,10 +2,11 @@
 
 Runs one episode of a shipped separation task on one core and reports the real-time factor
 (simulated s per wall s), the share of wall time in the behaviour tree (ticks, less the
-camera and OpenCV work done inside conditions), rendering, OpenCV and physics, and the frame
-rate of the vision condition (frames per second of rendering + counting).
+camera and OpenCV work done inside conditions), rendering, OpenCV, physics (with the 1 kHz PD
+control) and the ground-truth watchdog, and the frame rate of the vision condition (frames
+per second of rendering + counting). Pin it to one core with ``taskset -c 0``.
 
-    python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
+    taskset -c 0 python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
 """
 
 from __future__ import annotations
@@ -42,6 +43,22 @@ def _timed_counting() -> dict[str, float]:
     return spent
 
 
+def _timed_watchdog(robot) -> dict[str, float]:
+    """Sum the wall time of the world's ground-truth watchdog (benchmark only)."""
+    spent = {"watchdog": 0.0}
+    original = robot._watchdog
+
+    def watchdog(model, data):
+        began = time.perf_counter()
+        try:
+            return original(model, data)
+        finally:
+            spent["watchdog"] += time.perf_counter() - began
+
+    robot._watchdog = watchdog
+    return spent
+
+
 def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[str, float]:
     spent = _timed_counting()
     graph = load(task, overrides)
@@ -49,6 +66,7 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
     tree = compile_task(graph)
     context = RunContext(robot=world.robot, sheet=graph.sheet, rng=np.random.default_rng(seed))
     robot = world.robot
+    watchdog = _timed_watchdog(robot)
     tree.setup(context=context)
     tick_s = 0.0
     began = time.perf_counter()
@@ -74,7 +92,8 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
         "share_rendering": round(rendering / wall, 3),
         "share_opencv": round(opencv / wall, 3),
         "share_physics": round(physics / wall, 3),
-        "share_other": round(1 - (tick_s + physics) / wall, 3),
+        "share_watchdog": round(watchdog["watchdog"] / wall, 3),
+        "share_other": round(1 - (tick_s + physics + watchdog["watchdog"]) / wall, 3),
         "frames": robot.frames_rendered,
         "vision_fps": round(robot.frames_rendered / vision_s, 1) if vision_s else 0.0,
         "render_ms_per_frame": round(1000 * rendering / max(1, robot.frames_rendered), 3),
