@@ -4,9 +4,10 @@ Runs one episode of a shipped separation task on one core and reports the real-t
 (simulated s per wall s), the share of wall time in the behaviour tree (ticks, less the
 camera and OpenCV work done inside conditions), rendering, OpenCV, physics (with the 1 kHz PD
 control) and the ground-truth watchdog, and the frame rate of the vision condition (frames
-per second of rendering + counting). Pin it to one core with ``taskset -c 0``.
+per second of rendering + counting). For one thread, set ``OPENBLAS_NUM_THREADS=1`` and
+``LP_NUM_THREADS=0`` (llvmpipe's rasteriser threads); do not pin it to a busy core.
 
-    taskset -c 0 python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
+    python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
 """
 
 from __future__ import annotations
