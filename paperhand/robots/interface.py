@@ -176,6 +176,12 @@ class HandArm(abc.ABC):
         """Stop Cartesian control of a fingertip and let it return to its rest posture."""
         raise RobotError(f"robot {self.name!r} has no Cartesian fingertip control")
 
+    def hold_wrist(self, fingertip: str, held: bool) -> None:
+        """Keep the arm that carries ``fingertip`` where it is (``held``), so that moving one
+        finger of a hand cannot drag another finger that holds something; its fingers then
+        reach by their own joints. ``False`` lets the arm follow its fingertips again."""
+        raise RobotError(f"robot {self.name!r} has no arm that follows its fingertips")
+
     # Cameras -----------------------------------------------------------------------------
     @abc.abstractmethod
     def camera_frame(self, camera: str) -> Frame:

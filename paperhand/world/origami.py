@@ -93,7 +93,7 @@ class OrigamiWorld(SimWorld):
             {n: self.vert0 + v for n, v in corners.items()},
             ["m1", "m2"],
             PinchRule(),
-            lambda f: float(np.linalg.norm(self._robot.fingertip_force(f))),
+            self._pressing_force,
         )
         for _ in range(200):
             mujoco.mj_step(self.model, self.data)
@@ -106,6 +106,9 @@ class OrigamiWorld(SimWorld):
     def _vertices(self) -> np.ndarray:
         n = self.model.flex_vertnum[self.flex_id]
         return self.data.flexvert_xpos[self.vert0 : self.vert0 + n]
+
+    def _pressing_force(self, fingertip: str) -> float:
+        return float(np.linalg.norm(self._robot.fingertip_force(fingertip)))
 
     def _grip(self, fingertip: str, closed: bool) -> None:
         self.pinch.command(fingertip, closed, self.data)

@@ -2,7 +2,8 @@
 
 Cartesian fingertip targets become joint targets through damped Gauss-Newton IK of the
 finger's own joints; the arm's XYZ sliders follow the hand's active fingertips so that the
-fingers work near their rest posture. Impedance (eq. 3) shifts a fingertip along its axis at
+fingers work near their rest posture, unless the arm is held (``hold_wrist``): then moving one
+finger cannot drag a finger of the same hand that pins something. Impedance (eq. 3) shifts a fingertip along its axis at
 every control step, through the finger's Jacobian at its IK solution.
 """
 
@@ -100,6 +101,7 @@ class DualArmRobot(HandArm):
         self._forces: dict[str, np.ndarray] = {f: np.zeros(3) for f in dual_arm.FINGERTIPS}
         self.ik_solves = 0
         self._wrist_pending: dict[str, bool] = {}
+        self._held_arms: set[str] = set()
 
     # Names ----------------------------------------------------------------------------
     @property
@@ -198,6 +200,14 @@ class DualArmRobot(HandArm):
         for joint, value in zip(dual_arm.finger_joint_names(finger), park, strict=True):
             self.data.ctrl[self._actuator[joint]] = value
         self._solve_hand(self._arm_of(fingertip))
+
+    def hold_wrist(self, fingertip: str, held: bool) -> None:
+        arm = self._arm_of(fingertip)
+        if held:
+            self._held_arms.add(arm.name)
+        else:
+            self._held_arms.discard(arm.name)
+            self._solve_hand(arm)
 
     def set_impedance(self, fingertip: str, setpoint: ImpedanceSetpoint | None) -> None:
         self._site(fingertip)
@@ -306,7 +316,7 @@ class DualArmRobot(HandArm):
     def _solve_hand(self, arm: dual_arm.Arm) -> None:
         active = [f.name for f in arm.fingers if f.name in self._targets]
         sliders = dual_arm.slider_names(arm)
-        if active:
+        if active and arm.name not in self._held_arms:
             yaw = float(self.data.ctrl[self._actuator[dual_arm.wrist_names(arm)[0]]])
             c, s = np.cos(yaw), np.sin(yaw)
             turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -28,6 +28,8 @@ DUAL_ARM = ("dual-arm",)
 MARKER_INSET_M = 0.010
 """A corner marker's centroid lies this far inside its corner along both edges."""
 PINCH, HOLD, PRESS = "m2", "g1", "m1"
+SECOND_HOLD = "g2"
+"""With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
 
 
 class FoldParams(Params):
@@ -73,10 +75,27 @@ class FoldGeometry:
     onto_corner: np.ndarray
     onto_marker: np.ndarray
     table_z: float
+    outline: np.ndarray
+    """The sheet's corners (k×2, m) in order around it, as first measured."""
 
     def onto_corner_at(self, marker: np.ndarray) -> np.ndarray:
         """The `onto` corner from a (re)measured `onto` marker, offset as first measured."""
         return marker + np.r_[self.onto_corner[:2] - self.onto_marker[:2], 0.0]
+
+    def exit_direction(self, position: np.ndarray) -> tuple[np.ndarray, float]:
+        """The outward normal of the sheet edge nearest ``position`` and the distance to it:
+        the way out for a finger caught between two layers."""
+        best: tuple[np.ndarray, float] = (-self.toward, np.inf)
+        centre = self.outline.mean(axis=0)
+        for a, b in zip(self.outline, np.roll(self.outline, -1, axis=0), strict=True):
+            edge = (b - a) / np.linalg.norm(b - a)
+            normal = np.array([edge[1], -edge[0]])
+            if normal @ (a - centre) < 0:
+                normal = -normal
+            distance = float((a - position[:2]) @ normal)
+            if 0 <= distance < best[1]:
+                best = (normal, distance)
+        return best
 
     def point(self, toward_m: float, along_m: float, height_m: float) -> np.ndarray:
         p = self.mid + toward_m * self.toward + along_m * self.along
@@ -99,7 +118,10 @@ def fold_geometry(seen: dict[str, CornerEstimate], bring: str, onto: str) -> Fol
     along = np.array([-toward[1], toward[0]])
     table_z = float(np.median([e.position[2] for e in seen.values()])) - 0.0002
     reach = float((b[:2] - mid) @ toward)
-    return FoldGeometry(mid, toward, along, reach, b, o, seen[onto].position, table_z)
+    corners = [corner_from_marker(e.position, centre)[:2] for e in seen.values()]
+    order = np.argsort([np.arctan2(*(c - centre[:2])[::-1]) for c in corners])
+    outline = np.array([corners[i] for i in order])
+    return FoldGeometry(mid, toward, along, reach, b, o, seen[onto].position, table_z, outline)
 
 
 class FoldNotMeasured(Exception):

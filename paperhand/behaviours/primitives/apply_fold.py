@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Generator, Iterator
 
 import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
+from paperhand.behaviours.origami_vision import CAMERA
 from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
     HOLD,
     PINCH,
     PRESS,
+    SECOND_HOLD,
     FoldGeometry,
     FoldParams,
     ScriptedPrimitive,
@@ -20,77 +22,160 @@ from paperhand.behaviours.primitives._fold import (
     up,
 )
 from paperhand.behaviours.registry import primitive
+from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import ImpedanceSetpoint
+
+NEAR_CREASE_M = 0.02
+CONTACT_HEIGHT_M = 0.0062
+"""Fingertip centre height that touches a sheet lying on the table (tip radius 6 mm)."""
 
 
 class ApplyFoldParams(FoldParams):
     press_force_n: float = Field(3.0, gt=0, le=10, description="force of the pressing nail")
-    hold_force_n: float = Field(1.0, ge=0, le=5, description="force of the pinch on the corner")
+    pin_force_n: float = Field(3.0, gt=0, le=6, description="force of the finger pinning the layers")
+    pin_mm: float = Field(36.0, gt=0, le=120, description="pin point: distance from `onto`")
+    pin_spread_mm: float = Field(36.0, gt=0, le=80, description="distance between the two pins")
+    anchor_gap_mm: float = Field(16.0, gt=0, le=60, description="nail's first hold: beyond the pin")
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
     strokes: int = Field(1, ge=1, le=6, description="passes along the crease")
-    loop_start_mm: float = Field(30.0, gt=0, le=80, description="first press, before the crease")
+    crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
+    stamp_spacing_mm: float = Field(25.0, gt=2, le=100, description="between presses on the crease")
     end_margin_mm: float = Field(4.0, ge=0, le=30, description="stroke stops short of the ends")
     mass_kg: float = Field(0.5, gt=0, description="impedance mass M_d")
     damping_ns_m: float = Field(60.0, gt=0, description="impedance damping D_d")
-    stiffness_n_m: float = Field(300.0, ge=0, description="impedance stiffness K_d")
+    stiffness_n_m: float = Field(30.0, ge=0, description="impedance stiffness K_d")
 
 
 @primitive("apply_fold", ApplyFoldParams, robots=DUAL_ARM, label=fold_label)
 class ApplyFold(ScriptedPrimitive):
     """Press the fold flat and along its crease under impedance control, then let go.
 
-    The pinch presses the corner onto its target while the holding finger keeps the fixed part
-    down; the nail comes down on the loop short of the crease, flattens it toward the crease,
-    strokes the whole crease, and lifts. Then the holding finger slides out from under the
-    flap, and the pinch opens and slides out.
+    The layers are pinned before anything lets go, so the uncreased fold never springs open:
+    the nail first holds both layers beyond the corner while the holding finger slides out
+    from between them (across the nearest sheet edge) and comes down on top, near the corner;
+    then the pinch opens and leaves. The nail presses the loop flat from the pinned side up
+    to the crease and strokes the whole crease, and everything lifts. The holding finger and
+    the nail are on different arms, so the stroke never drags the pin.
     """
 
-    max_duration_s = 40.0
+    max_duration_s = 90.0
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
         geometry = self.measured_fold()
-        setpoint = ImpedanceSetpoint(
-            target_force_n=p.press_force_n, mass=p.mass_kg, damping=p.damping_ns_m,
-            stiffness=p.stiffness_n_m,
-        )
-        pinch = self.robot.fingertip_pose(PINCH).position.copy()
-        if p.hold_force_n > 0:
-            self._command(PINCH, pinch * [1, 1, 0] + up(geometry.table_z + 0.0065))
-            self.robot.set_impedance(PINCH, ImpedanceSetpoint(target_force_n=p.hold_force_n))
-        half = geometry.reach_m - p.end_margin_mm / 1000.0
-        before = -p.loop_start_mm / 1000.0
-        self.robot.set_impedance(PRESS, None)
-        lifted = self.robot.fingertip_pose(PRESS).position + up(0.03)
-        yield from self.move({PRESS: lifted}, 40.0)
-        yield from self.move({PRESS: geometry.point(before, 0.0, 0.06)}, 60.0)
-        yield from self.move({PRESS: geometry.point(before, 0.0, 0.0062)}, p.speed_mm_s)
-        self.robot.set_impedance(PRESS, setpoint)
+        pin = self._on_fold(geometry, p.pin_mm)
+        anchor = self._on_fold(geometry, p.pin_mm + p.anchor_gap_mm)
+        self.robot.hold_wrist(PINCH, True)
+        yield from self._press({PRESS: anchor}, p.pin_force_n)
+        yield from self._holder_moves_on_top(geometry, pin)
+        yield from self._pinch_leaves(geometry)
+        yield from self._lift(PRESS)
+        self.robot.hold_wrist(PINCH, False)
+        force = yield from self._crease(geometry)
+        yield from self._lift(PRESS, release=True)
+        for tip in (HOLD, SECOND_HOLD):
+            yield from self._lift(tip, release=True)
+        self.feedback_message = f"crease pressed at {force:.2f} N"
+
+    def _on_fold(self, geometry: FoldGeometry, from_onto_mm: float) -> np.ndarray:
+        """A point on the folded layers, ``from_onto_mm`` from `onto` toward the crease."""
+        along = float((geometry.onto_corner[:2] - geometry.mid) @ geometry.along)
+        toward = -geometry.reach_m + from_onto_mm / 1000.0
+        return geometry.point(toward, along, CONTACT_HEIGHT_M)
+
+    def _press(
+        self, spots: dict[str, np.ndarray], force_n: float, clearance_m: float = 0.04
+    ) -> Iterator[None]:
+        """Bring fingertips down on their ``spots`` from above and press with ``force_n``."""
+        for tip in spots:
+            self.robot.set_impedance(tip, None)
+        here = {tip: self.robot.fingertip_pose(tip).position for tip in spots}
+        high = max(float(s[2]) for s in spots.values()) + clearance_m
+        if clearance_m >= 0.04:
+            high = max(high, *(float(h[2]) for h in here.values()))
+        yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, 60.0, 0.0)
+        yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, 80.0, 0.0)
+        yield from self.move(spots, self.params.speed_mm_s)
+        for tip in spots:
+            self.robot.set_impedance(tip, self._setpoint(force_n))
         yield from self.wait(0.3)
-        on_crease = 0.001
-        yield from self.move({PRESS: geometry.point(on_crease, 0.0, 0.0062)}, p.speed_mm_s)
-        for _ in range(p.strokes):
-            for end in (half, -half, 0.0):
-                yield from self.move({PRESS: geometry.point(on_crease, end, 0.0062)}, p.speed_mm_s)
-        force = float(self.robot.fingertip_force(PRESS)[2])
-        self.robot.set_impedance(PRESS, None)
-        yield from self.move({PRESS: geometry.point(on_crease, 0.0, 0.06)}, 40.0)
-        yield from self._holder_leaves(geometry)
+
+    def _setpoint(self, force_n: float) -> ImpedanceSetpoint:
+        p = self.params
+        return ImpedanceSetpoint(target_force_n=force_n, mass=p.mass_kg, damping=p.damping_ns_m,
+                                 stiffness=p.stiffness_n_m)
+
+    def _lift(self, tip: str, release: bool = False) -> Iterator[None]:
+        self.robot.set_impedance(tip, None)
+        here = self.robot.fingertip_pose(tip).position
+        yield from self.move({tip: here + up(0.04)}, 40.0, settle_s=0.1)
+        if release:
+            self.robot.release_fingertip(tip)
+            self.context.memory.get("tip_targets", {}).pop(tip, None)
+
+    def _holder_moves_on_top(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
+        """The holding fingers slide out from between the layers; two fingers of that hand
+        then pin the layers from above at two points (one point would let the flap turn)."""
+        holders = [t for t in (HOLD, SECOND_HOLD) if t in self.context.memory.get("hold", {})]
+        here = {t: self.robot.fingertip_pose(t).position.copy() for t in holders}
+        for tip in holders:
+            self.robot.set_impedance(tip, None)
+        out = self._way_out(geometry, np.mean(list(here.values()), axis=0))
+        yield from self.move({t: h + up(0.001) for t, h in here.items()}, 10.0, settle_s=0.0)
+        yield from self.move({t: h + out + up(0.001) for t, h in here.items()}, 20.0, 0.0)
+        side = geometry.along * self.params.pin_spread_mm / 2000.0
+        spots = {HOLD: pin + np.r_[side, 0.0002], SECOND_HOLD: pin + np.r_[-side, 0.0002]}
+        yield from self._press(spots, self.params.pin_force_n)
+
+    @staticmethod
+    def _way_out(geometry: FoldGeometry, hold: np.ndarray) -> np.ndarray:
+        """From between the layers: along the hollow of the loop to the crease's nearer end
+        when the finger sits by the crease, else across the nearest sheet edge."""
+        offset = hold[:2] - geometry.mid
+        if abs(float(offset @ geometry.toward)) < NEAR_CREASE_M:
+            along = float(offset @ geometry.along)
+            side = 1.0 if along >= 0 else -1.0
+            return np.r_[geometry.along * side * (geometry.reach_m - abs(along) + 0.02), 0.0]
+        normal, distance = geometry.exit_direction(hold)
+        return np.r_[normal * (distance + 0.015), 0.0]
+
+    def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
         self.robot.set_grip(PINCH, False)
-        pinch = self.robot.fingertip_pose(PINCH).position.copy()
-        out = np.r_[-geometry.toward * 0.03, 0.0]
-        yield from self.move({PINCH: pinch + out}, 15.0)
-        yield from self.move({PINCH: pinch + out + up(0.05)}, 30.0, settle_s=0.5)
-        self.feedback_message = f"crease pressed, last force {force:.2f} N"
+        here = self.robot.fingertip_pose(PINCH).position.copy()
+        yield from self.move({PINCH: here + up(0.01)}, 20.0, settle_s=0.0)
+        away = np.r_[-geometry.toward * 0.03, 0.0]
+        yield from self.move({PINCH: here + away + up(0.05)}, 40.0, settle_s=0.1)
+        self.robot.release_fingertip(PINCH)
+        self.context.memory.get("tip_targets", {}).pop(PINCH, None)
 
-    def _holder_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
-        """The holding finger slides out from under the flap once the crease holds the fold
-        (earlier, the uncreased fixed half would spring over)."""
-        hold = self.robot.fingertip_pose(HOLD).position.copy()
-        self.robot.set_impedance(HOLD, None)
-        out = np.r_[-geometry.toward * 0.06, 0.0]
-        yield from self.move({HOLD: hold + up(0.002)}, 10.0)
-        yield from self.move({HOLD: hold + out + up(0.002)}, 20.0)
-        yield from self.move({HOLD: hold + out + up(0.05)}, 40.0)
-        self.robot.release_fingertip(HOLD)
+    def _crease(self, geometry: FoldGeometry) -> Generator[None, None, float]:
+        """Stamp the loop flat onto the crease, middle first and outward, then stroke the
+        crease end to end. Each stamp comes straight down from above the loop (its height from
+        the depth camera), so the finger never bulldozes the loop or slips under it."""
+        p = self.params
+        inside = -p.crease_inset_mm / 1000.0
+        half = geometry.reach_m - p.end_margin_mm / 1000.0
+        spacing = p.stamp_spacing_mm / 1000.0
+        count = int(half // spacing)
+        order = [0.0] + [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
+        spots = [geometry.point(inside, along, CONTACT_HEIGHT_M) for along in order]
+        seen = heights_above(self.robot.camera_frame(CAMERA), np.array([s[:2] for s in spots]))
+        travel = float(np.nanmax(np.r_[seen, geometry.table_z])) + 0.02
+        force = 0.0
+        for spot, height in zip(spots, seen, strict=True):
+            above = max(float(np.nan_to_num(height, nan=travel)) + 0.008, spot[2] + 0.01)
+            yield from self.move({PRESS: spot * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
+            yield from self.move({PRESS: spot * [1, 1, 0] + up(above)}, 80.0, settle_s=0.0)
+            yield from self.move({PRESS: spot}, p.speed_mm_s, settle_s=0.0)
+            self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
+            yield from self.wait(0.3)
+            force = max(force, float(self.robot.fingertip_force(PRESS)[2]))
+            self.robot.set_impedance(PRESS, None)
+            yield from self.move({PRESS: spot + up(0.004)}, p.speed_mm_s, settle_s=0.0)
+        yield from self._press({PRESS: spots[0]}, p.press_force_n, clearance_m=0.01)
+        for _ in range(p.strokes):
+            for end in (half, -half, 0.0):
+                yield from self.move({PRESS: geometry.point(inside, end, CONTACT_HEIGHT_M)},
+                                     p.speed_mm_s)
+        return force

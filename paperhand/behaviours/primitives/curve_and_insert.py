@@ -9,7 +9,6 @@ from pydantic import Field
 
 from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
-    HOLD,
     PINCH,
     FoldParams,
     ScriptedPrimitive,
@@ -44,8 +43,9 @@ class CurveAndInsert(ScriptedPrimitive):
         geometry = self.measured_fold()
         catch, hold = self.context.memory["catch"], self.context.memory["hold"]
         z = geometry.table_z + 0.0065
-        yield from self.move({HOLD: hold * [1, 1, 0] + up(z)}, p.speed_mm_s)
-        self.robot.set_impedance(HOLD, ImpedanceSetpoint(target_force_n=p.hold_force_n))
+        yield from self.move({t: v * [1, 1, 0] + up(z) for t, v in hold.items()}, p.speed_mm_s)
+        for holder in hold:
+            self.robot.set_impedance(holder, ImpedanceSetpoint(target_force_n=p.hold_force_n))
         yield from self.move({PINCH: catch * [1, 1, 0] + up(z)}, p.speed_mm_s)
         self.robot.set_impedance(PINCH, ImpedanceSetpoint(target_force_n=p.press_force_n))
         yield from self.wait(0.3)

@@ -12,6 +12,7 @@ from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
     HOLD,
     PINCH,
+    SECOND_HOLD,
     FoldParams,
     ScriptedPrimitive,
     fold_geometry,
@@ -26,6 +27,9 @@ class InitialPositioningParams(FoldParams):
     speed_mm_s: float = Field(60.0, gt=0, le=100, description="fingertip travel speed")
     hold_from_onto_mm: float = Field(
         30.0, gt=0, description="holding finger: distance from `onto` toward the crease"
+    )
+    hold_spread_mm: float = Field(
+        0.0, ge=0, le=60, description="two holding fingers this far apart along the crease (0: one)"
     )
     catch_inset_mm: float = Field(0.0, ge=0, le=15, description="pinch: fingertip inside `bring`")
 
@@ -53,12 +57,13 @@ class InitialPositioning(ScriptedPrimitive):
         catch = geometry.reach_m - p.catch_inset_mm / 1000.0 / 2**0.5
         hold = -(geometry.reach_m - p.hold_from_onto_mm / 1000.0 / 2**0.5)
         hover = p.hover_mm / 1000.0
-        targets = {
-            PINCH: geometry.point(catch, 0.0, hover),
-            HOLD: geometry.point(hold, 0.0, hover),
-        }
+        half_spread = p.hold_spread_mm / 2000.0
+        holders = {HOLD: geometry.point(hold, half_spread, hover)}
+        if half_spread > 0:
+            holders[SECOND_HOLD] = geometry.point(hold, -half_spread, hover)
+        targets = {PINCH: geometry.point(catch, 0.0, hover), **holders}
         self.context.memory["catch"] = targets[PINCH]
-        self.context.memory["hold"] = targets[HOLD]
+        self.context.memory["hold"] = holders
         yaw = float(np.arctan2(geometry.toward[0], -geometry.toward[1]))
         self.robot.set_joint_targets("left_wrist", np.array([yaw, 0.0, 0.0]))
         self.robot.set_joint_targets("right_wrist", np.array([yaw, 0.0, 0.0]))

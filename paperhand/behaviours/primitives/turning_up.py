@@ -20,6 +20,10 @@ from paperhand.behaviours.registry import primitive
 
 class TurningUpParams(FoldParams):
     speed_deg_s: float = Field(40.0, gt=0, le=180, description="angular speed about the crease")
+    look_every_s: float = Field(
+        0.1, gt=0, description="camera looks while turning: the target is last seen just "
+        "before the flap covers it"
+    )
     end_height_mm: float = Field(6.0, gt=0, le=60, description="corner height at the end")
 
 
@@ -29,7 +33,8 @@ class TurningUp(ScriptedPrimitive):
 
     The pinch carries the corner on a half circle about the crease line while the holding
     finger keeps the fixed part down (it stays there until the corner is pinned on its
-    target: free, the fixed part would flip over instead).
+    target: free, the fixed part would flip over instead). The camera keeps looking, so the
+    target marker's last sighting is from just before the flap covers it.
     """
 
     max_duration_s = 20.0
@@ -42,7 +47,7 @@ class TurningUp(ScriptedPrimitive):
         height0 = start[2] - geometry.table_z
         along = float((start[:2] - geometry.mid) @ geometry.along)
         duration = 180.0 / p.speed_deg_s
-        t0 = self.now
+        t0 = next_look = self.now
         while True:
             s = min((self.now - t0) / duration, 1.0)
             theta = np.pi * s
@@ -51,6 +56,9 @@ class TurningUp(ScriptedPrimitive):
             self._command(PINCH, target)
             if s >= 1.0:
                 break
+            if self.now >= next_look:
+                self.look()
+                next_look = self.now + p.look_every_s
             yield None
         yield from self.wait(0.3)
         tip = self.robot.fingertip_pose(PINCH).position

@@ -1,0 +1,32 @@
+"""Heights of what the depth camera sees above given table points (sheet, fingers, anything)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from paperhand.perception.corners import deproject, rotation_from_quaternion
+from paperhand.robots.interface import Frame
+
+
+def heights_above(frame: Frame, points_xy: np.ndarray, window_px: int = 3) -> np.ndarray:
+    """For each (x, y) in the base frame (m), the highest surface the depth image shows within
+    ``window_px`` pixels of where that table point projects; NaN outside the image."""
+    if frame.depth is None:
+        raise ValueError(f"camera {frame.camera!r} gives no depth image")
+    intr = frame.intrinsics
+    rotation = rotation_from_quaternion(intr.pose.quaternion)
+    out = np.full(len(points_xy), np.nan)
+    for i, (x, y) in enumerate(np.asarray(points_xy, dtype=float)):
+        local = rotation.T @ (np.array([x, y, 0.0]) - intr.pose.position)
+        if local[2] <= 0:
+            continue
+        u = intr.fx * local[0] / local[2] + intr.cx
+        v = intr.fy * local[1] / local[2] + intr.cy
+        u0, v0 = round(u), round(v)
+        if not (0 <= u0 < intr.width and 0 <= v0 < intr.height):
+            continue
+        rows = slice(max(v0 - window_px, 0), v0 + window_px + 1)
+        cols = slice(max(u0 - window_px, 0), u0 + window_px + 1)
+        nearest = float(np.min(frame.depth[rows, cols]))
+        out[i] = deproject(u, v, nearest, intr)[2]
+    return out

@@ -1,0 +1,78 @@
+"""Pieces the fold primitives stand on: surface heights from depth, the way out from between
+two layers, and an arm that holds still while one of its fingers moves."""
+
+import numpy as np
+
+from paperhand.behaviours.primitives._fold import FoldGeometry
+from paperhand.behaviours.primitives.apply_fold import ApplyFold
+from paperhand.perception.surface import heights_above
+from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
+from paperhand.sheet import SheetSpec
+from paperhand.world.origami import OrigamiParams, build
+
+DOWN = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def _depth_frame(depth: np.ndarray) -> Frame:
+    h, w = depth.shape
+    intr = CameraIntrinsics(w, h, 200.0, 200.0, w / 2, h / 2, Pose(np.array([0, 0, 0.5]), DOWN))
+    return Frame("overhead", 0.0, np.zeros((h, w, 3), np.uint8), intr, depth)
+
+
+def test_heights_above_reads_the_highest_surface_over_a_table_point():
+    depth = np.full((120, 160), 0.5, np.float32)
+    depth[50:70, 100:120] = 0.45  # a 5 cm block right of the centre (camera x = base x)
+    frame = _depth_frame(depth)
+    inside = ((110 - 80) / 200 * 0.5, -(60 - 60) / 200 * 0.5)
+    heights = heights_above(frame, np.array([[0.0, 0.0], inside, [5.0, 5.0]]))
+    assert abs(heights[0]) < 1e-6
+    assert abs(heights[1] - 0.05) < 1e-3
+    assert np.isnan(heights[2])
+
+
+def _diagonal_fold() -> FoldGeometry:
+    """C (0.075, 0.075) onto A (-0.075, -0.075) of a 15 cm square centred on the origin."""
+    toward = np.array([1.0, 1.0]) / np.sqrt(2)
+    outline = np.array([[-0.075, -0.075], [0.075, -0.075], [0.075, 0.075], [-0.075, 0.075]])
+    return FoldGeometry(
+        mid=np.zeros(2), toward=toward, along=np.array([-toward[1], toward[0]]),
+        reach_m=0.106, bring_corner=np.r_[outline[2], 0.0], onto_corner=np.r_[outline[0], 0.0],
+        onto_marker=np.array([-0.065, -0.065, 0.0]), table_z=0.0, outline=outline,
+    )
+
+
+def test_a_finger_near_a_corner_leaves_across_the_nearest_edge():
+    geometry = _diagonal_fold()
+    normal, distance = geometry.exit_direction(np.array([-0.060, -0.070, 0.006]))
+    assert np.allclose(normal, [0.0, -1.0]) and abs(distance - 0.005) < 1e-9
+    out = ApplyFold._way_out(geometry, np.array([-0.060, -0.070, 0.006]))
+    assert np.allclose(out, [0.0, -0.020, 0.0])
+
+
+def test_a_finger_by_the_crease_leaves_along_the_hollow_of_the_loop():
+    geometry = _diagonal_fold()
+    hold = np.r_[-geometry.toward * 0.008 + geometry.along * 0.010, 0.006]
+    out = ApplyFold._way_out(geometry, hold)
+    assert np.allclose(out[:2] / np.linalg.norm(out[:2]), geometry.along)
+    assert abs(np.linalg.norm(out) - (0.106 - 0.010 + 0.02)) < 1e-9
+
+
+def test_a_held_wrist_stays_put_while_its_other_finger_moves():
+    world = build(OrigamiParams(), SheetSpec.square(), seed=1)
+    robot = world.robot
+    try:
+        sliders = robot.joint_positions("left_arm").copy()
+        robot.hold_wrist("m2", True)
+        target = robot.fingertip_pose("m1").position + np.array([0.02, 0.0, -0.01])
+        for _ in range(30):
+            robot.set_fingertip_target("m1", target)
+            robot.advance()
+        assert np.abs(robot.joint_positions("left_arm") - sliders).max() < 1e-3
+        assert np.linalg.norm(robot.fingertip_pose("m1").position - target) < 0.003
+        robot.hold_wrist("m2", False)
+        for _ in range(30):
+            robot.set_fingertip_target("m1", target)
+            robot.advance()
+        assert np.abs(robot.joint_positions("left_arm") - sliders).max() > 1e-3
+    finally:
+        world.close()
