@@ -91,6 +91,22 @@ def test_watchdog_names_an_ejected_card():
     assert "card 2 ejected" in world.truth.watch(world.model, data)
 
 
+def test_the_last_card_in_the_case_is_not_out_until_it_drops():
+    stack = dataclasses.replace(STACK, count=2)
+    world = build(CardStackParams(friction_values=(0.35,)), stack, seed=0)
+    adr = world.model.joint("card0").qposadr[0]
+    world.data.qpos[adr : adr + 3] += 0.1 * world.geometry.d  # card 0 past card 1 along the line
+    mujoco.mj_forward(world.model, world.data)
+    for _ in range(2):
+        assert world.truth.watch(world.model, world.data) is None
+    assert list(world.truth.out_at) == [0]
+    card1 = world.model.joint("card1").qposadr[0]
+    world.data.qpos[card1 + 2] -= 0.006  # card 1 sinks 6 mm: off the floor
+    mujoco.mj_forward(world.model, world.data)
+    world.truth.watch(world.model, world.data)
+    assert sorted(world.truth.out_at) == [0, 1]
+
+
 @pytest.mark.parametrize(("card", "behind"), [(1, 0), (5, 4)])
 def test_watchdog_names_a_card_that_swapped_through_another(card, behind):
     world, _ = _world(())

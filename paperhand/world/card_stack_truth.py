@@ -79,11 +79,12 @@ class StackTruth:
         self, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, height: np.ndarray
     ) -> np.ndarray:
         """Cards whose rear edge passed the leading edge of every other card still inside,
-        or that dropped off the floor."""
+        or that dropped off the floor. The last card in the case has no other card to pass:
+        it is out only once it drops."""
         leads = np.where(inside, lead, -np.inf)
         order = np.argsort(leads)
-        first = leads[order[-1]] if len(leads) else -np.inf
-        second = leads[order[-2]] if len(leads) > 1 else -np.inf
+        first = leads[order[-1]] if len(leads) else np.inf
+        second = leads[order[-2]] if np.count_nonzero(inside) > 1 else np.inf
         edge = np.full(len(leads), first)
         if len(leads):
             edge[order[-1]] = second
