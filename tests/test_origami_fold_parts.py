@@ -4,7 +4,6 @@ two layers, and an arm that holds still while one of its fingers moves."""
 import numpy as np
 
 from paperhand.behaviours.primitives._fold import FoldGeometry
-from paperhand.behaviours.primitives.apply_fold import ApplyFold
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 from paperhand.sheet import SheetSpec
@@ -45,14 +44,14 @@ def test_a_finger_near_a_corner_leaves_across_the_nearest_edge():
     geometry = _diagonal_fold()
     normal, distance = geometry.exit_direction(np.array([-0.060, -0.070, 0.006]))
     assert np.allclose(normal, [0.0, -1.0]) and abs(distance - 0.005) < 1e-9
-    out = ApplyFold._way_out(geometry, np.array([-0.060, -0.070, 0.006]))
+    out = geometry.way_out(np.array([-0.060, -0.070, 0.006]))
     assert np.allclose(out, [0.0, -0.020, 0.0])
 
 
 def test_a_finger_by_the_crease_leaves_along_the_hollow_of_the_loop():
     geometry = _diagonal_fold()
     hold = np.r_[-geometry.toward * 0.008 + geometry.along * 0.010, 0.006]
-    out = ApplyFold._way_out(geometry, hold)
+    out = geometry.way_out(hold)
     assert np.allclose(out[:2] / np.linalg.norm(out[:2]), geometry.along)
     assert abs(np.linalg.norm(out) - (0.106 - 0.010 + 0.02)) < 1e-9
 
@@ -76,3 +75,4 @@ def test_a_held_wrist_stays_put_while_its_other_finger_moves():
         assert np.abs(robot.joint_positions("left_arm") - sliders).max() > 1e-3
     finally:
         world.close()
+

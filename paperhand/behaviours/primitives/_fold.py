@@ -27,6 +27,7 @@ from paperhand.sheet import SheetSpec
 DUAL_ARM = ("dual-arm",)
 MARKER_INSET_M = 0.010
 """A corner marker's centroid lies this far inside its corner along both edges."""
+NEAR_CREASE_M = 0.02
 PINCH, HOLD, PRESS = "m2", "g1", "m1"
 SECOND_HOLD = "g2"
 """With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
@@ -96,6 +97,17 @@ class FoldGeometry:
             if 0 <= distance < best[1]:
                 best = (normal, distance)
         return best
+
+    def way_out(self, position: np.ndarray) -> np.ndarray:
+        """How a finger gets out from between the two layers: along the hollow of the loop to
+        the crease's nearer end when it sits by the crease, else across the nearest edge."""
+        offset = position[:2] - self.mid
+        if abs(float(offset @ self.toward)) < NEAR_CREASE_M:
+            along = float(offset @ self.along)
+            side = 1.0 if along >= 0 else -1.0
+            return np.r_[self.along * side * (self.reach_m - abs(along) + 0.02), 0.0]
+        normal, distance = self.exit_direction(position)
+        return np.r_[normal * (distance + 0.015), 0.0]
 
     def point(self, toward_m: float, along_m: float, height_m: float) -> np.ndarray:
         p = self.mid + toward_m * self.toward + along_m * self.along
@@ -176,6 +188,21 @@ class ScriptedPrimitive(Primitive):
                 break
             yield None
         yield from self.wait(settle_s)
+
+    def holders_leave(self, geometry: FoldGeometry, lift_m: float) -> Iterator[None]:
+        """The holding fingers rise ``lift_m`` off the layer under them, slide out from between
+        the layers together and go up; the fold has no holder under it afterwards."""
+        holders = list(self.context.memory.get("hold", {}))
+        if not holders:
+            return
+        here = {t: self.robot.fingertip_pose(t).position.copy() for t in holders}
+        for tip in holders:
+            self.robot.set_impedance(tip, None)
+        out = geometry.way_out(np.mean(list(here.values()), axis=0))
+        yield from self.move({t: h + up(lift_m) for t, h in here.items()}, 10.0, settle_s=0.0)
+        yield from self.move({t: h + out + up(lift_m) for t, h in here.items()}, 20.0, 0.0)
+        yield from self.move({t: h + out + up(0.04) for t, h in here.items()}, 40.0, 0.0)
+        self.context.memory["hold"] = {}
 
     def wait(self, seconds: float) -> Iterator[None]:
         t0 = self.now

@@ -25,7 +25,6 @@ from paperhand.behaviours.registry import primitive
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import ImpedanceSetpoint
 
-NEAR_CREASE_M = 0.02
 CONTACT_HEIGHT_M = 0.0062
 """Fingertip centre height that touches a sheet lying on the table (tip radius 6 mm)."""
 
@@ -35,11 +34,14 @@ class ApplyFoldParams(FoldParams):
     pin_force_n: float = Field(3.0, gt=0, le=6, description="force of the finger pinning the layers")
     pin_mm: float = Field(36.0, gt=0, le=120, description="pin point: distance from `onto`")
     pin_spread_mm: float = Field(36.0, gt=0, le=80, description="distance between the two pins")
+    holder_lift_mm: float = Field(
+        4.0, ge=0, le=20, description="holders rise this much off the layer before sliding out"
+    )
     anchor_gap_mm: float = Field(16.0, gt=0, le=60, description="nail's first hold: beyond the pin")
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
     strokes: int = Field(1, ge=1, le=6, description="passes along the crease")
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
-    stamp_spacing_mm: float = Field(25.0, gt=2, le=100, description="between presses on the crease")
+    stamp_spacing_mm: float = Field(15.0, gt=2, le=100, description="between presses on the crease")
     end_margin_mm: float = Field(4.0, ge=0, le=30, description="stroke stops short of the ends")
     mass_kg: float = Field(0.5, gt=0, description="impedance mass M_d")
     damping_ns_m: float = Field(60.0, gt=0, description="impedance damping D_d")
@@ -51,11 +53,11 @@ class ApplyFold(ScriptedPrimitive):
     """Press the fold flat and along its crease under impedance control, then let go.
 
     The layers are pinned before anything lets go, so the uncreased fold never springs open:
-    the nail first holds both layers beyond the corner while the holding finger slides out
-    from between them (across the nearest sheet edge) and comes down on top, near the corner;
-    then the pinch opens and leaves. The nail presses the loop flat from the pinned side up
-    to the crease and strokes the whole crease, and everything lifts. The holding finger and
-    the nail are on different arms, so the stroke never drags the pin.
+    with the pinching hand's arm held still, the nail holds both layers beyond the holders
+    while they slide out from between the layers; two fingers of the holding hand pin the
+    layers from above; the pinch opens and leaves. The nail stamps the loop flat from the pins
+    to the crease and along the crease, strokes the whole crease, and everything lifts. The
+    pins and the nail are on different arms, so the stroke never drags a pin.
     """
 
     max_duration_s = 90.0
@@ -64,13 +66,17 @@ class ApplyFold(ScriptedPrimitive):
         p = self.params
         geometry = self.measured_fold()
         pin = self._on_fold(geometry, p.pin_mm)
-        anchor = self._on_fold(geometry, p.pin_mm + p.anchor_gap_mm)
-        self.robot.hold_wrist(PINCH, True)
-        yield from self._press({PRESS: anchor}, p.pin_force_n)
-        yield from self._holder_moves_on_top(geometry, pin)
+        anchored = bool(self.context.memory.get("hold"))
+        if anchored:
+            anchor = self._on_fold(geometry, p.pin_mm + p.anchor_gap_mm)
+            self.robot.hold_wrist(PINCH, True)
+            yield from self._press({PRESS: anchor}, p.pin_force_n)
+            yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
+        yield from self._pins_on_top(geometry, pin)
         yield from self._pinch_leaves(geometry)
-        yield from self._lift(PRESS)
-        self.robot.hold_wrist(PINCH, False)
+        if anchored:
+            yield from self._lift(PRESS)
+            self.robot.hold_wrist(PINCH, False)
         force = yield from self._crease(geometry)
         yield from self._lift(PRESS, release=True)
         for tip in (HOLD, SECOND_HOLD):
@@ -84,7 +90,11 @@ class ApplyFold(ScriptedPrimitive):
         return geometry.point(toward, along, CONTACT_HEIGHT_M)
 
     def _press(
-        self, spots: dict[str, np.ndarray], force_n: float, clearance_m: float = 0.04
+        self,
+        spots: dict[str, np.ndarray],
+        force_n: float,
+        clearance_m: float = 0.04,
+        speed_mm_s: float = 80.0,
     ) -> Iterator[None]:
         """Bring fingertips down on their ``spots`` from above and press with ``force_n``."""
         for tip in spots:
@@ -93,8 +103,8 @@ class ApplyFold(ScriptedPrimitive):
         high = max(float(s[2]) for s in spots.values()) + clearance_m
         if clearance_m >= 0.04:
             high = max(high, *(float(h[2]) for h in here.values()))
-        yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, 60.0, 0.0)
-        yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, 80.0, 0.0)
+        yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, speed_mm_s)
+        yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, speed_mm_s)
         yield from self.move(spots, self.params.speed_mm_s)
         for tip in spots:
             self.robot.set_impedance(tip, self._setpoint(force_n))
@@ -113,31 +123,12 @@ class ApplyFold(ScriptedPrimitive):
             self.robot.release_fingertip(tip)
             self.context.memory.get("tip_targets", {}).pop(tip, None)
 
-    def _holder_moves_on_top(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
-        """The holding fingers slide out from between the layers; two fingers of that hand
-        then pin the layers from above at two points (one point would let the flap turn)."""
-        holders = [t for t in (HOLD, SECOND_HOLD) if t in self.context.memory.get("hold", {})]
-        here = {t: self.robot.fingertip_pose(t).position.copy() for t in holders}
-        for tip in holders:
-            self.robot.set_impedance(tip, None)
-        out = self._way_out(geometry, np.mean(list(here.values()), axis=0))
-        yield from self.move({t: h + up(0.001) for t, h in here.items()}, 10.0, settle_s=0.0)
-        yield from self.move({t: h + out + up(0.001) for t, h in here.items()}, 20.0, 0.0)
+    def _pins_on_top(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
+        """Two fingers of the holding hand pin the layers from above (one point would let the
+        flap turn about it)."""
         side = geometry.along * self.params.pin_spread_mm / 2000.0
         spots = {HOLD: pin + np.r_[side, 0.0002], SECOND_HOLD: pin + np.r_[-side, 0.0002]}
         yield from self._press(spots, self.params.pin_force_n)
-
-    @staticmethod
-    def _way_out(geometry: FoldGeometry, hold: np.ndarray) -> np.ndarray:
-        """From between the layers: along the hollow of the loop to the crease's nearer end
-        when the finger sits by the crease, else across the nearest sheet edge."""
-        offset = hold[:2] - geometry.mid
-        if abs(float(offset @ geometry.toward)) < NEAR_CREASE_M:
-            along = float(offset @ geometry.along)
-            side = 1.0 if along >= 0 else -1.0
-            return np.r_[geometry.along * side * (geometry.reach_m - abs(along) + 0.02), 0.0]
-        normal, distance = geometry.exit_direction(hold)
-        return np.r_[normal * (distance + 0.015), 0.0]
 
     def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
@@ -150,16 +141,21 @@ class ApplyFold(ScriptedPrimitive):
         self.context.memory.get("tip_targets", {}).pop(PINCH, None)
 
     def _crease(self, geometry: FoldGeometry) -> Generator[None, None, float]:
-        """Stamp the loop flat onto the crease, middle first and outward, then stroke the
-        crease end to end. Each stamp comes straight down from above the loop (its height from
-        the depth camera), so the finger never bulldozes the loop or slips under it."""
+        """Stamp the loop flat from the pins up to the crease, then along the crease from its
+        middle outward, then stroke the crease end to end. Each stamp comes straight down
+        from above the loop (its height from the depth camera), so that the finger neither
+        bulldozes the loop nor slips under it."""
         p = self.params
         inside = -p.crease_inset_mm / 1000.0
         half = geometry.reach_m - p.end_margin_mm / 1000.0
         spacing = p.stamp_spacing_mm / 1000.0
         count = int(half // spacing)
-        order = [0.0] + [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
-        spots = [geometry.point(inside, along, CONTACT_HEIGHT_M) for along in order]
+        from_pin = -geometry.reach_m + (p.pin_mm + p.anchor_gap_mm) / 1000.0
+        steps = max(int((inside - from_pin) // spacing), 1)
+        toward = np.linspace(from_pin, inside, steps + 1)
+        along = [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
+        spots = [geometry.point(t, 0.0, CONTACT_HEIGHT_M) for t in toward]
+        spots += [geometry.point(inside, a, CONTACT_HEIGHT_M) for a in along]
         seen = heights_above(self.robot.camera_frame(CAMERA), np.array([s[:2] for s in spots]))
         travel = float(np.nanmax(np.r_[seen, geometry.table_z])) + 0.02
         force = 0.0
@@ -173,7 +169,8 @@ class ApplyFold(ScriptedPrimitive):
             force = max(force, float(self.robot.fingertip_force(PRESS)[2]))
             self.robot.set_impedance(PRESS, None)
             yield from self.move({PRESS: spot + up(0.004)}, p.speed_mm_s, settle_s=0.0)
-        yield from self._press({PRESS: spots[0]}, p.press_force_n, clearance_m=0.01)
+        yield from self._press({PRESS: geometry.point(inside, 0.0, CONTACT_HEIGHT_M)},
+                               p.press_force_n, clearance_m=0.01)
         for _ in range(p.strokes):
             for end in (half, -half, 0.0):
                 yield from self.move({PRESS: geometry.point(inside, end, CONTACT_HEIGHT_M)},

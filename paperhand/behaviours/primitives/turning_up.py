@@ -24,6 +24,13 @@ class TurningUpParams(FoldParams):
         0.1, gt=0, description="camera looks while turning: the target is last seen just "
         "before the flap covers it"
     )
+    slack_mm: float = Field(8.0, ge=0, le=40, description="how far the corner dips toward the "
+                            "crease mid-turn (flap loose, not taut)")
+    holders_leave: bool = Field(
+        False, description="the holders slide out once the corner is over (they drag the "
+        "fixed part: nothing else holds it then)"
+    )
+    holder_lift_mm: float = Field(4.0, ge=0, le=20, description="their rise before sliding out")
     end_height_mm: float = Field(6.0, gt=0, le=60, description="corner height at the end")
 
 
@@ -44,16 +51,21 @@ class TurningUp(ScriptedPrimitive):
         geometry = self.measured_fold()
         start = self.robot.fingertip_pose(PINCH).position
         radius = float((start[:2] - geometry.mid) @ geometry.toward)
-        height0 = start[2] - geometry.table_z
         along = float((start[:2] - geometry.mid) @ geometry.along)
+        height0 = float(start[2] - geometry.table_z)
+        # Polar about the crease line on the table: the corner never gets farther from it than
+        # the paper reaches (a taut flap drags the fixed part), and dips by `slack_mm` on the
+        # way so that the flap bends in a loop at the crease instead.
+        rho0, rho1 = np.hypot(radius, height0), np.hypot(radius, p.end_height_mm / 1000.0)
+        phi0 = np.arctan2(height0, radius)
+        phi1 = np.pi - np.arctan2(p.end_height_mm / 1000.0, radius)
         duration = 180.0 / p.speed_deg_s
         t0 = next_look = self.now
         while True:
             s = min((self.now - t0) / duration, 1.0)
-            theta = np.pi * s
-            height = height0 + (p.end_height_mm / 1000.0 - height0) * s
-            target = geometry.point(radius * np.cos(theta), along, height + radius * np.sin(theta))
-            self._command(PINCH, target)
+            phi = phi0 + (phi1 - phi0) * s
+            rho = rho0 + (rho1 - rho0) * s - p.slack_mm / 1000.0 * np.sin(np.pi * s)
+            self._command(PINCH, geometry.point(rho * np.cos(phi), along, rho * np.sin(phi)))
             if s >= 1.0:
                 break
             if self.now >= next_look:
@@ -61,6 +73,8 @@ class TurningUp(ScriptedPrimitive):
                 next_look = self.now + p.look_every_s
             yield None
         yield from self.wait(0.3)
+        if p.holders_leave:
+            yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
         tip = self.robot.fingertip_pose(PINCH).position
         landed = float((tip[:2] - geometry.mid) @ geometry.toward)
         if landed > 0:
