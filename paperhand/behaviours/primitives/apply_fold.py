@@ -34,10 +34,15 @@ class ApplyFoldParams(FoldParams):
     pin_force_n: float = Field(3.0, gt=0, le=6, description="force of the finger pinning the layers")
     pin_mm: float = Field(36.0, gt=0, le=120, description="pin point: distance from `onto`")
     pin_spread_mm: float = Field(36.0, gt=0, le=80, description="distance between the two pins")
+    anchor_first: bool = Field(True, description="the nail pins the layers while the holders "
+                               "leave (else the pinch alone holds them)")
     holder_lift_mm: float = Field(
         4.0, ge=0, le=20, description="holders rise this much off the layer before sliding out"
     )
-    anchor_gap_mm: float = Field(16.0, gt=0, le=60, description="nail's first hold: beyond the pin")
+    anchor_gap_mm: float = Field(
+        16.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
+        "the crease; negative: toward `onto`)"
+    )
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
     strokes: int = Field(1, ge=1, le=6, description="passes along the crease")
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
@@ -66,11 +71,13 @@ class ApplyFold(ScriptedPrimitive):
         p = self.params
         geometry = self.measured_fold()
         pin = self._on_fold(geometry, p.pin_mm)
-        anchored = bool(self.context.memory.get("hold"))
+        anchored = p.anchor_first and bool(self.context.memory.get("hold"))
         if anchored:
             anchor = self._on_fold(geometry, p.pin_mm + p.anchor_gap_mm)
             self.robot.hold_wrist(PINCH, True)
             yield from self._press({PRESS: anchor}, p.pin_force_n)
+            yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
+        if not anchored:
             yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
         yield from self._pins_on_top(geometry, pin)
         yield from self._pinch_leaves(geometry)
@@ -150,7 +157,7 @@ class ApplyFold(ScriptedPrimitive):
         half = geometry.reach_m - p.end_margin_mm / 1000.0
         spacing = p.stamp_spacing_mm / 1000.0
         count = int(half // spacing)
-        from_pin = -geometry.reach_m + (p.pin_mm + p.anchor_gap_mm) / 1000.0
+        from_pin = -geometry.reach_m + (p.pin_mm + max(p.anchor_gap_mm, 10.0)) / 1000.0
         steps = max(int((inside - from_pin) // spacing), 1)
         toward = np.linspace(from_pin, inside, steps + 1)
         along = [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]

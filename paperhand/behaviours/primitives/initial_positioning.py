@@ -25,8 +25,8 @@ from paperhand.behaviours.registry import primitive
 class InitialPositioningParams(FoldParams):
     hover_mm: float = Field(25.0, gt=0, description="height above the table to wait at")
     speed_mm_s: float = Field(60.0, gt=0, le=100, description="fingertip travel speed")
-    hold_from_onto_mm: float = Field(
-        26.0, gt=0, description="holding fingers: distance from `onto` toward the crease"
+    hold_from_crease_mm: float = Field(
+        30.0, gt=0, description="holding fingers: distance from the crease on the `onto` side"
     )
     hold_spread_mm: float = Field(
         30.0, ge=0, le=60, description="two holding fingers this far apart along the crease (0: one)"
@@ -55,7 +55,7 @@ class InitialPositioning(ScriptedPrimitive):
         self.context.memory["fold"] = geometry
         self.context.memory["fold_points"] = (p.bring, p.onto)
         catch = geometry.reach_m - p.catch_inset_mm / 1000.0 / 2**0.5
-        hold = -geometry.reach_m + p.hold_from_onto_mm / 1000.0
+        hold = -p.hold_from_crease_mm / 1000.0
         hover = p.hover_mm / 1000.0
         half_spread = p.hold_spread_mm / 2000.0
         holders = {HOLD: geometry.point(hold, half_spread, hover)}
