@@ -27,7 +27,7 @@ from paperhand.sheet import SheetSpec
 DUAL_ARM = ("dual-arm",)
 MARKER_INSET_M = 0.010
 """A corner marker's centroid lies this far inside its corner along both edges."""
-NEAR_CREASE_M = 0.02
+NEAR_CREASE_M = 0.04
 PINCH, HOLD, PRESS = "m2", "g1", "m1"
 SECOND_HOLD = "g2"
 """With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
