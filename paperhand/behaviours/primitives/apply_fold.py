@@ -148,28 +148,28 @@ class ApplyFold(ScriptedPrimitive):
         self.context.memory.get("tip_targets", {}).pop(PINCH, None)
 
     def _crease(self, geometry: FoldGeometry) -> Generator[None, None, float]:
-        """Stamp the loop flat from the pins up to the crease, then along the crease from its
-        middle outward, then stroke the crease end to end. Each stamp comes straight down
-        from above the loop (its height from the depth camera), so that the finger neither
-        bulldozes the loop nor slips under it."""
+        """Stamp the loop flat along the crease, middle first and outward, then stroke the
+        crease end to end. Each stamp comes straight down on the loop's ridge, the highest
+        point across the fold that the depth camera sees there: on the ridge the paper is
+        level, so pressing it flattens the loop instead of pushing the sheet sideways."""
         p = self.params
         inside = -p.crease_inset_mm / 1000.0
         half = geometry.reach_m - p.end_margin_mm / 1000.0
         spacing = p.stamp_spacing_mm / 1000.0
         count = int(half // spacing)
-        from_pin = -geometry.reach_m + (p.pin_mm + max(p.anchor_gap_mm, 10.0)) / 1000.0
-        steps = max(int((inside - from_pin) // spacing), 1)
-        toward = np.linspace(from_pin, inside, steps + 1)
-        along = [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
-        spots = [geometry.point(t, 0.0, CONTACT_HEIGHT_M) for t in toward]
-        spots += [geometry.point(inside, a, CONTACT_HEIGHT_M) for a in along]
-        seen = heights_above(self.robot.camera_frame(CAMERA), np.array([s[:2] for s in spots]))
-        travel = float(np.nanmax(np.r_[seen, geometry.table_z])) + 0.02
+        order = [0.0] + [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
+        across = np.linspace(-geometry.reach_m + (p.pin_mm + 10.0) / 1000.0, 0.02, 25)
         force = 0.0
-        for spot, height in zip(spots, seen, strict=True):
-            above = max(float(np.nan_to_num(height, nan=travel)) + 0.008, spot[2] + 0.01)
+        for along in order:
+            profile = [geometry.point(t, along, 0.0) for t in across]
+            seen = heights_above(self.robot.camera_frame(CAMERA),
+                                 np.array([q[:2] for q in profile]))
+            if np.all(np.isnan(seen)):
+                continue
+            ridge = int(np.nanargmax(seen))
+            spot = geometry.point(min(float(across[ridge]), inside), along, CONTACT_HEIGHT_M)
+            travel = float(np.nanmax(seen)) + 0.02
             yield from self.move({PRESS: spot * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
-            yield from self.move({PRESS: spot * [1, 1, 0] + up(above)}, 80.0, settle_s=0.0)
             yield from self.move({PRESS: spot}, p.speed_mm_s, settle_s=0.0)
             self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
             yield from self.wait(0.3)
