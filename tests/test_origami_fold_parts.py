@@ -76,3 +76,21 @@ def test_a_held_wrist_stays_put_while_its_other_finger_moves():
     finally:
         world.close()
 
+
+
+def test_fold_edge_finds_the_straight_edge_of_the_sheet_near_the_expected_line():
+    from paperhand.perception.fold_edge import fold_edge
+
+    h, w = 120, 160
+    rgb = np.full((h, w, 3), 60, np.uint8)
+    v, u = np.mgrid[0:h, 0:w]
+    rgb[(u + v < 150) & (u > 10) & (v > 10)] = 235  # a triangle whose long edge is u + v = 150
+    intr = CameraIntrinsics(w, h, 200.0, 200.0, 80.0, 60.0, Pose(np.array([0, 0, 0.5]), DOWN))
+    frame = Frame("overhead", 0.0, rgb, intr, np.full((h, w), 0.5, np.float32))
+    # pixel (u, v) -> base (x, y) = ((u - 80), -(v - 60)) * 0.5 / 200: the edge is x - y = c
+    c = (149 - 80 - 60) * 0.5 / 200  # the outline runs through the last paper pixels
+    found = fold_edge(frame, near=np.array([c / 2 + 0.004, -c / 2]), direction=np.array([1, 1]))
+    assert found is not None
+    point, direction = found
+    assert abs(abs(direction @ np.array([1, 1]) / np.sqrt(2)) - 1) < 0.01
+    assert abs((point[0] - point[1]) - c) < 0.002

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Generator, Iterator
+from collections.abc import Callable, Generator, Iterator
 
 import numpy as np
 from py_trees.common import Status
@@ -22,6 +22,7 @@ from paperhand.behaviours.primitives._fold import (
     up,
 )
 from paperhand.behaviours.registry import primitive
+from paperhand.perception.fold_edge import fold_edge
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import ImpedanceSetpoint
 
@@ -46,6 +47,7 @@ class ApplyFoldParams(FoldParams):
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
     strokes: int = Field(1, ge=1, le=6, description="passes along the crease")
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
+    ridge_stamps: bool = Field(True, description="stamp the loop's ridge before stroking")
     stamp_spacing_mm: float = Field(15.0, gt=2, le=100, description="between presses on the crease")
     end_margin_mm: float = Field(4.0, ge=0, le=30, description="stroke stops short of the ends")
     mass_kg: float = Field(0.5, gt=0, description="impedance mass M_d")
@@ -160,7 +162,7 @@ class ApplyFold(ScriptedPrimitive):
         order = [0.0] + [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
         across = np.linspace(-geometry.reach_m + (p.pin_mm + 10.0) / 1000.0, 0.02, 25)
         force = 0.0
-        for along in order:
+        for along in order if p.ridge_stamps else []:
             profile = [geometry.point(t, along, 0.0) for t in across]
             seen = heights_above(self.robot.camera_frame(CAMERA),
                                  np.array([q[:2] for q in profile]))
@@ -176,10 +178,26 @@ class ApplyFold(ScriptedPrimitive):
             force = max(force, float(self.robot.fingertip_force(PRESS)[2]))
             self.robot.set_impedance(PRESS, None)
             yield from self.move({PRESS: spot + up(0.004)}, p.speed_mm_s, settle_s=0.0)
-        yield from self._press({PRESS: geometry.point(inside, 0.0, CONTACT_HEIGHT_M)},
-                               p.press_force_n, clearance_m=0.01)
+        line = self._seen_fold(geometry)
+        yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01)
         for _ in range(p.strokes):
             for end in (half, -half, 0.0):
-                yield from self.move({PRESS: geometry.point(inside, end, CONTACT_HEIGHT_M)},
-                                     p.speed_mm_s)
+                yield from self.move({PRESS: line(end)}, p.speed_mm_s)
         return force
+
+    def _seen_fold(self, geometry: FoldGeometry) -> Callable[[float], np.ndarray]:
+        """Stroke positions along the fold as the camera sees it now (the folded sheet's
+        straight edge near the crease), inset into the fold; the measured crease if unseen."""
+        inset = self.params.crease_inset_mm / 1000.0
+        found = fold_edge(self.robot.camera_frame(CAMERA), geometry.mid, geometry.along)
+        if found is None:
+            return lambda along: geometry.point(-inset, along, CONTACT_HEIGHT_M)
+        point, direction = found
+        if direction @ geometry.along < 0:
+            direction = -direction
+        inward = np.array([direction[1], -direction[0]])
+        if inward @ geometry.toward > 0:
+            inward = -inward
+        centre = point + direction * float((geometry.mid - point) @ direction) + inward * inset
+        self.context.signal("fold_seen_offset_mm", float((centre - geometry.mid) @ geometry.toward) * 1000)
+        return lambda along: np.r_[centre + direction * along, geometry.table_z + CONTACT_HEIGHT_M]
