@@ -3,8 +3,9 @@
 Cartesian fingertip targets become joint targets through damped Gauss-Newton IK of the
 finger's own joints; the arm's XYZ sliders follow the hand's active fingertips so that the
 fingers work near their rest posture, unless the arm is held (``hold_wrist``): then moving one
-finger cannot drag a finger of the same hand that pins something. Impedance (eq. 3) shifts a fingertip along its axis at
-every control step, through the finger's Jacobian at its IK solution.
+finger cannot drag a finger of the same hand that pins something. Impedance (eq. 3) shifts a
+fingertip along its axis at every control step, through the finger's Jacobian at its IK
+solution.
 """
 
 from __future__ import annotations

@@ -209,6 +209,11 @@ class ScriptedPrimitive(Primitive):
         while self.now - t0 < seconds:
             yield None
 
+    def release(self, tip: str) -> None:
+        """End Cartesian control of a fingertip and forget its commanded position."""
+        self.robot.release_fingertip(tip)
+        self.context.memory.get("tip_targets", {}).pop(tip, None)
+
     def _commanded(self, tip: str) -> np.ndarray:
         memory = self.context.memory.setdefault("tip_targets", {})
         if tip not in memory:

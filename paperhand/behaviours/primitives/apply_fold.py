@@ -62,8 +62,8 @@ class ApplyFold(ScriptedPrimitive):
     The layers are pinned before anything lets go, so the uncreased fold never springs open:
     with the pinching hand's arm held still, the nail holds both layers beyond the holders
     while they slide out from between the layers; two fingers of the holding hand pin the
-    layers from above; the pinch opens and leaves. The nail stamps the loop flat from the pins
-    to the crease and along the crease, strokes the whole crease, and everything lifts. The
+    layers from above; the pinch opens and leaves. The nail stamps the loop's ridge along the
+    crease, strokes the fold where the camera sees it, and everything lifts. The
     pins and the nail are on different arms, so the stroke never drags a pin.
     """
 
@@ -78,9 +78,7 @@ class ApplyFold(ScriptedPrimitive):
             anchor = self._on_fold(geometry, p.pin_mm + p.anchor_gap_mm)
             self.robot.hold_wrist(PINCH, True)
             yield from self._press({PRESS: anchor}, p.pin_force_n)
-            yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
-        if not anchored:
-            yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
+        yield from self.holders_leave(geometry, p.holder_lift_mm / 1000.0)
         yield from self._pins_on_top(geometry, pin)
         yield from self._pinch_leaves(geometry)
         if anchored:
@@ -104,13 +102,15 @@ class ApplyFold(ScriptedPrimitive):
         force_n: float,
         clearance_m: float = 0.04,
         speed_mm_s: float = 80.0,
+        keep_height: bool = True,
     ) -> Iterator[None]:
-        """Bring fingertips down on their ``spots`` from above and press with ``force_n``."""
+        """Bring fingertips down on their ``spots`` from ``clearance_m`` above them (or from
+        where they are, if higher and ``keep_height``) and press with ``force_n``."""
         for tip in spots:
             self.robot.set_impedance(tip, None)
         here = {tip: self.robot.fingertip_pose(tip).position for tip in spots}
         high = max(float(s[2]) for s in spots.values()) + clearance_m
-        if clearance_m >= 0.04:
+        if keep_height:
             high = max(high, *(float(h[2]) for h in here.values()))
         yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, speed_mm_s)
         yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, speed_mm_s)
@@ -129,8 +129,7 @@ class ApplyFold(ScriptedPrimitive):
         here = self.robot.fingertip_pose(tip).position
         yield from self.move({tip: here + up(0.04)}, 40.0, settle_s=0.1)
         if release:
-            self.robot.release_fingertip(tip)
-            self.context.memory.get("tip_targets", {}).pop(tip, None)
+            self.release(tip)
 
     def _pins_on_top(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
         """Two fingers of the holding hand pin the layers from above (one point would let the
@@ -146,8 +145,7 @@ class ApplyFold(ScriptedPrimitive):
         yield from self.move({PINCH: here + up(0.01)}, 20.0, settle_s=0.0)
         away = np.r_[-geometry.toward * 0.03, 0.0]
         yield from self.move({PINCH: here + away + up(0.05)}, 40.0, settle_s=0.1)
-        self.robot.release_fingertip(PINCH)
-        self.context.memory.get("tip_targets", {}).pop(PINCH, None)
+        self.release(PINCH)
 
     def _crease(self, geometry: FoldGeometry) -> Generator[None, None, float]:
         """Stamp the loop flat along the crease, middle first and outward, then stroke the
@@ -179,7 +177,8 @@ class ApplyFold(ScriptedPrimitive):
             self.robot.set_impedance(PRESS, None)
             yield from self.move({PRESS: spot + up(0.004)}, p.speed_mm_s, settle_s=0.0)
         line = self._seen_fold(geometry)
-        yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01)
+        yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
+                               keep_height=False)
         for _ in range(p.strokes):
             for end in (half, -half, 0.0):
                 yield from self.move({PRESS: line(end)}, p.speed_mm_s)
@@ -193,8 +192,6 @@ class ApplyFold(ScriptedPrimitive):
         if found is None:
             return lambda along: geometry.point(-inset, along, CONTACT_HEIGHT_M)
         point, direction = found
-        if direction @ geometry.along < 0:
-            direction = -direction
         inward = np.array([direction[1], -direction[0]])
         if inward @ geometry.toward > 0:
             inward = -inward

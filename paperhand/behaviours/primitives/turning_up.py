@@ -38,9 +38,9 @@ class TurningUpParams(FoldParams):
 class TurningUp(ScriptedPrimitive):
     """Turn the pinched corner over the crease onto the fixed part.
 
-    The pinch carries the corner on a half circle about the crease line while the holding
-    finger keeps the fixed part down (it stays there until the corner is pinned on its
-    target: free, the fixed part would flip over instead). The camera keeps looking, so the
+    The pinch carries the corner over the crease line while the holding fingers keep the
+    fixed part down (they stay there until the layers are pinned: free, the fixed part would
+    flip over instead). The camera keeps looking, so the
     target marker's last sighting is from just before the flap covers it.
     """
 
