@@ -6,10 +6,10 @@ as :class:`YMap` / :class:`YSeq`, which remember where they and their parts are 
 Scalars follow YAML 1.2's core schema: only ``true``/``false`` are booleans, so ``yes``/``no``/
 ``on``/``off`` stay text. Every problem becomes a :class:`Diagnostic` in a :class:`TaskFileError`.
 
-Refused: text that is not UTF-8 or holds control characters, files with no content, syntax
-errors, a second document, any tag, non-text keys, merge keys (``<<``), duplicate keys (all of
-them are reported), undefined, redefined or recursive anchors, and documents past the limits
-below (counted after alias expansion, so an alias bomb stops after at most MAX_NODES copies).
+What is refused, and the words of each refusal, are in :mod:`paperhand.tasks.yaml_refusals`.
+Tags, bad and duplicate keys and over-long numbers are collected and reported together; any other
+refusal stops the load. The limits below are counted after alias expansion, so an alias bomb
+stops after at most MAX_NODES copies.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 from yaml import events
 
+from paperhand.tasks import yaml_refusals as refusal
 from paperhand.tasks.diagnostics import Diagnostic, Mark, TaskFileError
 
 MAX_DEPTH = 200
@@ -41,13 +42,6 @@ _HEX = re.compile(r"0x[0-9a-fA-F]+")
 _FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 _INF = re.compile(r"[-+]?\.(inf|Inf|INF)")
 _NAN = re.compile(r"\.(nan|NaN|NAN)")
-_YAML_TAG_PREFIX = "tag:yaml.org,2002:"
-
-_SCALAR_HINT = "quote it to make it text"
-_TAG_HINT = (
-    "remove the tag: values are plain text, numbers, true/false, lists and mappings; "
-    "quote a value to make it text"
-)
 
 
 class YMap(dict):
@@ -93,7 +87,7 @@ def load_file(path: str | os.PathLike[str]) -> tuple[Any, str]:
         diagnostic = Diagnostic(Mark(filename, 1, 1), f"cannot read the file: {reason}")
         raise TaskFileError([diagnostic]) from None
     if len(data) > MAX_BYTES:
-        raise TaskFileError([_too_big(filename)])
+        raise TaskFileError([refusal.too_big(filename, MAX_BYTES)])
     text = _decode(data, filename)
     return load_text(text, filename), text
 
@@ -101,7 +95,7 @@ def load_file(path: str | os.PathLike[str]) -> tuple[Any, str]:
 def load_text(text: str, filename: str) -> Any:
     """Load one YAML document from ``text``; ``filename`` is used in the marks."""
     if len(text) > MAX_BYTES:
-        raise TaskFileError([_too_big(filename)])
+        raise TaskFileError([refusal.too_big(filename, MAX_BYTES)])
     return _Builder(text, filename).document()
 
 
@@ -133,32 +127,12 @@ def _is_index(part: object) -> bool:
     return isinstance(part, int) and not isinstance(part, bool)
 
 
-def _too_big(filename: str) -> Diagnostic:
-    return Diagnostic(
-        Mark(filename, 1, 1),
-        f"the file is too large for a task file (more than {MAX_BYTES // (1024 * 1024)} MiB)",
-        hint="split it into a task file and included macro libraries",
-    )
-
-
 def _decode(data: bytes, filename: str) -> str:
     try:
         return data.removeprefix(codecs.BOM_UTF8).decode("utf-8")
     except UnicodeDecodeError as error:
         data = data.removeprefix(codecs.BOM_UTF8)
-        start = error.start
-        line, col = _line_col(data[:start].decode("utf-8"))
-        raise TaskFileError(
-            [
-                Diagnostic(
-                    Mark(filename, line, col),
-                    "the file is not UTF-8 text",
-                    expected="UTF-8 encoded text",
-                    found=f"byte 0x{data[start]:02x} that is not valid UTF-8",
-                    hint="save the file as UTF-8",
-                )
-            ]
-        ) from None
+        raise TaskFileError([refusal.not_utf8(data, error, filename)]) from None
 
 
 @dataclass
@@ -206,60 +180,31 @@ class _Builder:
         try:
             parser = yaml.SafeLoader(self.text)
         except yaml.YAMLError as error:
-            raise self.fail(self.yaml_error(error)) from None
+            raise self.fail(refusal.syntax_error(error, self.text, self.filename)) from None
         try:
             return self.parse(parser)
         except yaml.YAMLError as error:
-            raise self.fail(self.yaml_error(error)) from None
+            raise self.fail(refusal.syntax_error(error, self.text, self.filename)) from None
         finally:
             parser.dispose()
 
     def parse(self, parser: yaml.SafeLoader) -> Any:
-        if self.is_blank():
-            raise self.fail(self.empty())
+        if refusal.is_blank(self.text):
+            raise self.fail(refusal.empty(self.text, self.filename))
         parser.get_event()
         if parser.check_event(events.StreamEndEvent):
-            raise self.fail(self.empty())
+            raise self.fail(refusal.empty(self.text, self.filename))
         start = parser.get_event()
         if start.tags:
-            self.diagnostics.append(
-                Diagnostic(
-                    self.mark(start.start_mark),
-                    "tags are not allowed in task files: found a %TAG directive",
-                    hint="remove the %TAG line",
-                )
-            )
+            self.diagnostics.append(refusal.tag_directive(self.mark(start.start_mark)))
         document = self.build(parser)
         parser.get_event()
         if not parser.check_event(events.StreamEndEvent):
             second = parser.peek_event()
-            raise self.fail(
-                Diagnostic(
-                    self.mark(second.start_mark),
-                    "a task file holds one YAML document; this is the start of a second one",
-                    expected="one document",
-                    found="'---' after the first document",
-                    hint="put each task in its own file, or remove the '---' line",
-                )
-            )
+            raise self.fail(refusal.second_document(self.mark(second.start_mark)))
         if self.diagnostics:
             raise TaskFileError(self.diagnostics)
         return document
-
-    def is_blank(self) -> bool:
-        """True if every line is blank, a comment or a document marker (no content at all)."""
-        lines = (line.split("#", 1)[0].strip() for line in self.text.splitlines())
-        return all(line in ("", "---", "...") for line in lines)
-
-    def empty(self) -> Diagnostic:
-        blank = all(line.strip() in ("", "---", "...") for line in self.text.splitlines())
-        what = "the file is empty" if blank else "the file holds only comments"
-        return Diagnostic(
-            Mark(self.filename, 1, 1),
-            f"{what}: there is no YAML document in it",
-            expected="a mapping such as 'schema: paperhand/task@1'",
-            hint="a task file starts with 'schema: paperhand/task@1'",
-        )
 
     def build(self, parser: yaml.SafeLoader) -> Any:
         stack: list[_Open] = []
@@ -270,7 +215,7 @@ class _Builder:
                 self.check_tag(event, mark)
                 depth = len(stack) + 1
                 if depth > MAX_DEPTH:
-                    raise self.fail(self.too_deep(mark))
+                    raise self.fail(refusal.too_deep(mark, MAX_DEPTH))
                 self.count(1, mark)
                 is_map = isinstance(event, events.MappingStartEvent)
                 container = YMap() if is_map else YSeq()
@@ -320,7 +265,7 @@ class _Builder:
             return
         first = parent.first_key_marks.get(key)
         if first is not None:
-            self.diagnostics.append(self.duplicate(key, key_mark, first))
+            self.diagnostics.append(refusal.duplicate_key(key, key_mark, first))
             return
         parent.first_key_marks[key] = key_mark
         container[key] = value
@@ -329,41 +274,11 @@ class _Builder:
 
     def key(self, value: Any, mark: Mark, event: Any) -> str | None:
         """The key as text, or None (with a diagnostic) when it is not a valid key."""
-        plain = isinstance(event, events.ScalarEvent) and event.style is None
-        if isinstance(value, str):
-            if plain and value == "<<":
-                self.diagnostics.append(
-                    Diagnostic(
-                        mark,
-                        "merge keys ('<<') are not part of the task language",
-                        hint="write the keys out, or put the shared part in a macro",
-                    )
-                )
-                return None
-            return value
-        if plain and event.value == "":
-            found, hint = "nothing before ':'", "write the key before the ':'"
-        elif plain:
-            kind = _describe(value)
-            found, hint = f"{kind} {event.value}", f"{_SCALAR_HINT}: '{event.value}':"
-        else:
-            found = f"a {'mapping' if isinstance(value, dict) else 'list'}"
-            hint = "a key is a word or quoted text, never a list or mapping"
-            if not isinstance(value, (dict, list)):
-                found = _describe(value)
-        self.diagnostics.append(
-            Diagnostic(mark, "a mapping key must be text", expected="text", found=found, hint=hint)
-        )
-        return None
-
-    def duplicate(self, key: str, mark: Mark, first: Mark) -> Diagnostic:
-        return Diagnostic(
-            mark,
-            f"duplicate key '{key}' (first at line {first.line}, col {first.col})",
-            expected="each key once in a mapping",
-            found=f"'{key}' again; it was first set at line {first.line}",
-            hint="remove one of them, or merge their values into one",
-        )
+        problem = refusal.key(value, mark, event)
+        if problem is not None:
+            self.diagnostics.append(problem)
+            return None
+        return value
 
     def scalar(self, event: events.ScalarEvent, mark: Mark) -> Any:
         text = event.value
@@ -380,13 +295,7 @@ class _Builder:
         if (numeric or _HEX.fullmatch(text) or _OCT.fullmatch(text)) and (
             len(text) > MAX_NUMBER_DIGITS
         ):
-            self.diagnostics.append(
-                Diagnostic(
-                    mark,
-                    f"number with more than {MAX_NUMBER_DIGITS} digits",
-                    hint=_SCALAR_HINT + " if it is not meant as a number",
-                )
-            )
+            self.diagnostics.append(refusal.too_many_digits(mark, MAX_NUMBER_DIGITS))
             return text
         if _INT.fullmatch(text):
             return int(text)
@@ -403,20 +312,9 @@ class _Builder:
         return text
 
     def check_tag(self, event: Any, mark: Mark) -> None:
-        if event.tag is None:
-            return
-        tag = event.tag
-        if tag.startswith(_YAML_TAG_PREFIX):
-            tag = "!!" + tag[len(_YAML_TAG_PREFIX) :]
-        self.diagnostics.append(
-            Diagnostic(
-                mark,
-                f"tags are not allowed in task files: found '{tag}'",
-                expected="a plain value, list or mapping",
-                found=f"the tag '{tag}'",
-                hint=_TAG_HINT,
-            )
-        )
+        problem = refusal.tag(event, mark)
+        if problem is not None:
+            self.diagnostics.append(problem)
 
     def open_anchor(self, name: str, mark: Mark) -> None:
         self.define_anchor(name, mark)
@@ -424,98 +322,24 @@ class _Builder:
 
     def define_anchor(self, name: str, mark: Mark) -> None:
         if name in self.anchors:
-            raise self.fail(
-                Diagnostic(
-                    mark,
-                    f"anchor '&{name}' is defined twice",
-                    hint="give each anchor its own name",
-                )
-            )
+            raise self.fail(refusal.anchor_twice(name, mark))
 
     def alias(self, event: events.AliasEvent, mark: Mark, depth: int) -> tuple[Any, int, int]:
         name = event.anchor
         anchor = self.anchors.get(name)
         if anchor is None:
-            raise self.fail(
-                Diagnostic(
-                    mark,
-                    f"alias '*{name}' refers to no anchor",
-                    expected=f"an anchor '&{name}' earlier in the file",
-                    hint="define the anchor before using it, or fix the name",
-                )
-            )
+            raise self.fail(refusal.undefined_alias(name, mark))
         if not isinstance(anchor, _Anchor):
-            raise self.fail(
-                Diagnostic(
-                    mark,
-                    f"alias '*{name}' is inside the node it refers to (a recursive alias)",
-                    hint="an alias may only refer to a node that is already complete",
-                )
-            )
+            raise self.fail(refusal.recursive_alias(name, mark))
         if depth + anchor.height > MAX_DEPTH:
-            raise self.fail(self.too_deep(mark))
+            raise self.fail(refusal.too_deep(mark, MAX_DEPTH))
         self.count(anchor.size, mark, alias=name)
         return _copy(anchor.value), anchor.size, anchor.height
 
     def count(self, nodes: int, mark: Mark, alias: str | None = None) -> None:
         self.nodes += nodes
-        if self.nodes <= MAX_NODES:
-            return
-        if alias is not None:
-            message = f"the aliases expand to more than {MAX_NODES} values (at '*{alias}')"
-            hint = "each alias copies its anchor's content; use fewer aliases, or a macro"
-        else:
-            message = f"the document holds more than {MAX_NODES} values"
-            hint = "split it into a task file and included macro libraries"
-        raise self.fail(Diagnostic(mark, message, hint=hint))
-
-    def too_deep(self, mark: Mark) -> Diagnostic:
-        return Diagnostic(
-            mark,
-            f"the document is nested more than {MAX_DEPTH} levels deep",
-            hint="flatten the structure, or move nested parts into macros",
-        )
-
-    def yaml_error(self, error: yaml.YAMLError) -> Diagnostic:
-        if isinstance(error, yaml.reader.ReaderError):
-            return self.reader_error(error)
-        if not isinstance(error, yaml.MarkedYAMLError):
-            return Diagnostic(Mark(self.filename, 1, 1), f"YAML syntax error: {error}")
-        yaml_mark = error.problem_mark or error.context_mark
-        mark = self.mark(yaml_mark) if yaml_mark is not None else Mark(self.filename, 1, 1)
-        problem = error.problem or error.context or "cannot parse"
-        context = ""
-        if error.context and error.context_mark is not None and error.problem_mark is not None:
-            where = self.mark(error.context_mark)
-            context = f"{error.context} that starts at line {where.line}, col {where.col}"
-        return Diagnostic(
-            mark,
-            f"YAML syntax error: {_friendly(problem)}",
-            found=context,
-            hint=_syntax_hint(problem),
-        )
-
-    def reader_error(self, error: yaml.reader.ReaderError) -> Diagnostic:
-        line, col = _line_col(self.text[: max(0, error.position)])
-        character = error.character
-        code = ord(character) if isinstance(character, str) else int(character)
-        return Diagnostic(
-            Mark(self.filename, line, col),
-            f"the file contains the character U+{code:04X}, which YAML does not allow",
-            expected="printable text",
-            found=f"U+{code:04X}",
-            hint='remove it; write control characters in double quotes as escapes, e.g. "\\t"',
-        )
-
-
-_LINE_BREAK = re.compile(r"\r\n|[\r\n\x85\u2028\u2029]")
-
-
-def _line_col(before: str) -> tuple[int, int]:
-    """1-based line and column just after ``before``, counting line breaks as PyYAML does."""
-    breaks = list(_LINE_BREAK.finditer(before))
-    line_start = breaks[-1].end() if breaks else 0
-    return len(breaks) + 1, len(before) - line_start + 1
+        if self.nodes > MAX_NODES:
+            raise self.fail(refusal.too_many_nodes(mark, MAX_NODES, alias))
 
 
 def _copy(value: Any) -> Any:
@@ -532,52 +356,3 @@ def _copy(value: Any) -> Any:
         copy_seq.item_marks = list(value.item_marks)
         return copy_seq
     return value
-
-
-def _describe(value: Any) -> str:
-    if value is None:
-        return "the null value"
-    if isinstance(value, bool):
-        return "the boolean"
-    if isinstance(value, (int, float)):
-        return "the number"
-    return type(value).__name__
-
-
-_TOKEN_NAMES = {
-    "found character '\\t' that cannot start any token": "a tab where YAML expects indentation",
-    "'?'": "a key",
-    "'-'": "a list item '-'",
-    "'<block end>'": "the end of the indented block",
-    "<block end>": "the end of the indented block",
-    "'<block mapping start>'": "a new mapping",
-    "'<block sequence start>'": "a new list",
-    "'<stream end>'": "the end of the file",
-    "'<scalar>'": "a value",
-}
-
-
-def _friendly(problem: str) -> str:
-    for token, name in _TOKEN_NAMES.items():
-        problem = problem.replace(token, name)
-    return problem
-
-
-_SYNTAX_HINTS = (
-    ("mapping values are not allowed", "quote a value that contains ': ', or fix the indentation"),
-    ("'\\t' that cannot start", "indent with spaces: YAML does not allow tabs for indentation"),
-    ("could not find expected ':'", "each line of a mapping is 'key: value'"),
-    ("expected <block end>", "the indentation does not line up with the lines above"),
-    ("expected ',' or ']'", "close the list with ']' (or separate its items with ',')"),
-    ("expected ',' or '}'", "close the mapping with '}' (or separate its items with ',')"),
-    ("unexpected end of stream", "a quote or bracket is not closed"),
-    ("cannot start any token", "quote the value: this character cannot start plain text"),
-    ("found undefined tag handle", "tags are not allowed in task files; remove it"),
-)
-
-
-def _syntax_hint(problem: str) -> str:
-    for needle, hint in _SYNTAX_HINTS:
-        if needle in problem:
-            return hint
-    return ""
