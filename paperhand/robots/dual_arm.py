@@ -22,6 +22,10 @@ PAD_FRICTION = 1.5
 NAIL_FRICTION = 0.15
 TIP_RADIUS_M = 0.006
 CONTACT_SOLIMP = "0.9999 0.99999 0.001"
+CONTACT_SOLREF = "0.002 1"
+"""Two 1 ms steps, the stiffest MuJoCo allows: with the default 20 ms a fingertip pressing
+paper on a table squeezes through the milligram flex vertices and puts 90 % of its force on
+the table, so a pin holds nothing."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +127,7 @@ def _finger_xml(finger: Finger) -> str:
         f'<body name="{finger.name}_tip_body" pos="0 0 {-z:.4f}" gravcomp="1">'
         f'<geom name="{tip_geom(finger.name)}" type="sphere" size="{TIP_RADIUS_M}" mass="0.005" '
         f'friction="{finger.friction} 0.005 0.0001" priority="2" solimp="{CONTACT_SOLIMP}" '
+        f'solref="{CONTACT_SOLREF}" '
         f'condim="3" rgba="0.85 0.55 0.4 1"/>'
         f'<site name="{tip_site(finger.name)}" size="0.002"/>'
         f'<site name="{finger.name}_ft_site" pos="0 0 0.02" size="0.001"/>'

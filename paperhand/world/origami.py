@@ -31,6 +31,7 @@ from paperhand.world.paper_sheet import (
 from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
 
 TABLE_HALF_M = 0.35
+STIFF_SOLREF = dual_arm.CONTACT_SOLREF
 CAMERA = "overhead"
 
 
@@ -44,6 +45,12 @@ class OrigamiParams(Params):
     camera_size_px: tuple[int, int] = Field((400, 300), description="width, height")
     cells: int = Field(16, ge=4, le=32, description="mesh cells per side (even)")
     timestep_s: float = Field(0.001, gt=0, le=0.002, description="physics and control period")
+    impratio: float = Field(10.0, ge=1, le=100, description="friction-to-normal impedance "
+                            "ratio (elliptic cones): higher lets less paper creep under a pin")
+    finger_stop_mm: float = Field(
+        1.0, ge=0, le=3, description="fingertips meet the table this far below its surface, so "
+        "a finger pressing paper presses it onto the table instead of reaching past it"
+    )
     crease_angle_deg: float = Field(90.0, gt=0, lt=180, description="crease rule: fold angle")
     crease_force_n: float = Field(1.0, gt=0, description="crease rule: finger force nearby")
     fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
@@ -190,15 +197,20 @@ def _scene_xml(
     material = PaperMaterial(friction=paper_mu)
     corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
     return f"""<mujoco model="origami-table">
-  <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton"/>
+  <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton" cone="elliptic"
+    impratio="{params.impratio}"/>
   <visual><global offwidth="{max(w, 640)}" offheight="{max(h, 480)}"/>
     <quality shadowsize="0" offsamples="0"/></visual>
   <asset>{sheet_assets(sheet)}</asset>
   <worldbody>
     <light pos="0 0 1.2" dir="0 0 -1" castshadow="false" diffuse="0.8 0.8 0.8"/>
     <geom name="table" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 0"
-      rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1"
-      solimp="0.9999 0.99999 0.001"/>
+      rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1" contype="2" conaffinity="2"
+      solimp="0.9999 0.99999 0.001" solref="{STIFF_SOLREF}"/>
+    <geom name="finger_stop" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01"
+      pos="0 0 {-params.finger_stop_mm / 1000.0}" group="3" rgba="0 0 0 0" friction="{table_mu}"
+      priority="1" contype="1" conaffinity="1" solimp="0.9999 0.99999 0.001"
+      solref="{STIFF_SOLREF}"/>
     <camera name="{CAMERA}" pos="0 0 0.55" xyaxes="1 0 0 0 1 0" fovy="40"/>
     {robot_body}
     {sheet_body(sheet, origin, yaw, params.cells, material)}
