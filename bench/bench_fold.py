@@ -1,6 +1,6 @@
 """Real-time factor of the valley-fold episode and where its wall time goes.
 
-    python bench/bench_fold.py [--task valley-fold] [--seed 1]
+    python bench/bench_fold.py [--task valley-fold] [--seed 1] [--set timeout_s=40]
 
 Wraps the expensive calls with wall-clock timers (benchmark only; behaviours never read the
 wall clock): physics steps, camera rendering, marker vision, IK, the rest (tree, Python).
@@ -36,6 +36,8 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--task", default="valley-fold")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a task parameter, e.g. timeout_s=40 to bound the episode")
     args = parser.parse_args()
     origami_robot.mujoco = _Physics()
     robot = origami_robot.DualArmRobot
@@ -43,7 +45,8 @@ def main() -> None:
     robot._solve_hand = _timed("ik", robot._solve_hand)
     corners.find_markers = _timed("vision", corners.find_markers)
     start = time.perf_counter()
-    result = run(args.task, seed=args.seed)
+    result = run(args.task, seed=args.seed,
+                 overrides=dict(item.split("=", 1) for item in args.set))
     wall = time.perf_counter() - start
     sim = result.get("sim_time_s", 0.0)
     print(f"{args.task} seed {args.seed}: {result['status']} ({result['reason']})")

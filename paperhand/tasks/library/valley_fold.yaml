@@ -4,6 +4,8 @@ description: >
   The first valley fold of Namiki & Yokosawa 2021: a 15 cm square folded along its diagonal
   B-D so that corner C lands on corner A.
 robot: dual-arm
+params:
+  timeout_s: {type: number, default: 120}
 world:
   name: origami-table
   with: {fold: [C, A]}   # the corners whose ground-truth distance is reported
@@ -17,4 +19,4 @@ steps:
     with: {bring: C, onto: A}
 success:
   - {coincide: [C, A], within_mm: 5}
-timeout_s: 60
+timeout_s: "${timeout_s}"

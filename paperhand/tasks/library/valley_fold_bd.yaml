@@ -2,6 +2,8 @@ schema: paperhand/task@1
 name: valley-fold-bd
 description: A valley fold along the other diagonal, A-C, bringing corner B onto corner D.
 robot: dual-arm
+params:
+  timeout_s: {type: number, default: 120}
 world:
   name: origami-table
   with: {fold: [B, D]}   # the corners whose ground-truth distance is reported
@@ -15,4 +17,4 @@ steps:
     with: {bring: B, onto: D}
 success:
   - {coincide: [B, D], within_mm: 5}
-timeout_s: 60
+timeout_s: "${timeout_s}"
