@@ -24,7 +24,7 @@ TIP_RADIUS_M = 0.006
 CONTACT_SOLIMP = "0.9999 0.99999 0.001"
 CONTACT_SOLREF = "0.002 1"
 """Two 1 ms steps, the stiffest MuJoCo allows: with the default 20 ms a fingertip pressing
-paper on a table squeezes through the milligram flex vertices and puts 90 % of its force on
+paper on a table squeezes through the milligram flex vertices and puts over 90 % of its force on
 the table, so a pin holds nothing."""
 
 
