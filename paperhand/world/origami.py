@@ -31,7 +31,6 @@ from paperhand.world.paper_sheet import (
 from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
 
 TABLE_HALF_M = 0.35
-STIFF_SOLREF = dual_arm.CONTACT_SOLREF
 CAMERA = "overhead"
 
 
@@ -206,11 +205,11 @@ def _scene_xml(
     <light pos="0 0 1.2" dir="0 0 -1" castshadow="false" diffuse="0.8 0.8 0.8"/>
     <geom name="table" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 0"
       rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1" contype="2" conaffinity="2"
-      solimp="0.9999 0.99999 0.001" solref="{STIFF_SOLREF}"/>
+      solimp="{dual_arm.CONTACT_SOLIMP}" solref="{dual_arm.CONTACT_SOLREF}"/>
     <geom name="finger_stop" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01"
       pos="0 0 {-params.finger_stop_mm / 1000.0}" group="3" rgba="0 0 0 0" friction="{table_mu}"
-      priority="1" contype="1" conaffinity="1" solimp="0.9999 0.99999 0.001"
-      solref="{STIFF_SOLREF}"/>
+      priority="1" contype="1" conaffinity="1" solimp="{dual_arm.CONTACT_SOLIMP}"
+      solref="{dual_arm.CONTACT_SOLREF}"/>
     <camera name="{CAMERA}" pos="0 0 0.55" xyaxes="1 0 0 0 1 0" fovy="40"/>
     {robot_body}
     {sheet_body(sheet, origin, yaw, params.cells, material)}
