@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease import CreaseModel, CreaseRule
 from paperhand.world.paper_sheet import sheet_assets, sheet_body, union_jack
@@ -15,16 +16,23 @@ its weight goes through the fold."""
 LIGHT_KG = 0.03
 
 
-def _scene(finger_z: float, mass_kg: float) -> tuple[mujoco.MjModel, mujoco.MjData, CreaseModel]:
+def _scene(
+    finger_z: float, mass_kg: float, from_fold_m: float = 0.003
+) -> tuple[mujoco.MjModel, mujoco.MjData, CreaseModel]:
+    """The origami world's contacts (stiff, elliptic): with MuJoCo's defaults the finger pushes
+    the sheet through the table instead of pressing it."""
     gravcomp = 1 if finger_z > 0.02 else 0
     sheet = SheetSpec.square(SIDE_M * 1000)
-    xml = f"""<mujoco><option timestep="0.001" integrator="discrete" solver="Newton"/>
+    stiff = f'solimp="{dual_arm.CONTACT_SOLIMP}" solref="{dual_arm.CONTACT_SOLREF}"'
+    xml = f"""<mujoco><option timestep="0.001" integrator="discrete" solver="Newton"
+      cone="elliptic" impratio="10"/>
       <asset>{sheet_assets(sheet)}</asset><worldbody>
-      <geom name="table" type="plane" size="0.2 0.2 0.01"/>
-      <body name="finger" pos="{SIDE_M / 2 - 0.003} {SIDE_M / 2} {finger_z}" gravcomp="{gravcomp}">
+      <geom name="table" type="plane" size="0.2 0.2 0.01" priority="1" {stiff}/>
+      <body name="finger" pos="{SIDE_M / 2 - from_fold_m} {SIDE_M / 2} {finger_z}"
+        gravcomp="{gravcomp}">
         <joint type="slide" axis="0 0 1"/>
         <geom name="tip" type="sphere" size="0.006" mass="{mass_kg}" contype="2" conaffinity="2"
-          solimp="0.9999 0.99999 0.001"/></body>
+          priority="2" {stiff}/></body>
       {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, CELLS)}
       </worldbody></mujoco>"""
     model = mujoco.MjModel.from_xml_string(xml)
@@ -49,13 +57,15 @@ def _midline_edges(crease: CreaseModel) -> set[int]:
     return {int(e) for e in crease.interior if on[crease.edges[e]].all()}
 
 
-@pytest.mark.parametrize("finger_z, mass_kg, expect_crease", [
-    (0.0066, PRESS_KG, True),   # pressed at about 3 N: creases
-    (0.0066, LIGHT_KG, False),  # touched at about 0.3 N: light handling does not crease
-    (0.05, PRESS_KG, False),    # nobody presses
+@pytest.mark.parametrize("finger_z, mass_kg, from_fold_m, expect_crease", [
+    (0.0066, PRESS_KG, 0.003, True),   # pressed at about 3 N on the bend's triangles: creases
+    (0.0066, LIGHT_KG, 0.003, False),  # touched at about 0.3 N: light handling does not crease
+    (0.0066, PRESS_KG, 0.025, False),  # pressed, but two cells away from the bend
+    (0.05, PRESS_KG, 0.003, False),    # nobody presses
 ])
-def test_crease_needs_both_a_sharp_bend_and_a_press(finger_z, mass_kg, expect_crease):
-    model, data, crease = _scene(finger_z, mass_kg)
+def test_crease_needs_both_a_sharp_bend_and_a_press(finger_z, mass_kg, from_fold_m,
+                                                    expect_crease):
+    model, data, crease = _scene(finger_z, mass_kg, from_fold_m)
     _fold_in_half(data)
     for _ in range(150):
         mujoco.mj_step(model, data)

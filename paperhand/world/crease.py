@@ -1,8 +1,13 @@
 """Creases that emerge from the physics: sharp bending under a pressing finger.
 
 Every ``period_steps`` physics steps, an interior edge of the sheet creases when its fold angle
-(0 flat, 180° folded flat) exceeds ``angle_deg`` while finger contacts within ``reach_m`` of it
-press with at least ``force_n`` in total. A creased edge loses its bending stiffness for good,
+(0 flat, 180° folded flat) exceeds ``angle_deg`` while finger contacts on the triangles around
+it (those that share a vertex with it) press with at least ``force_n`` in total, both for
+``hold_s`` on end: a press, not the knock of a sheet springing open against a finger.
+
+A force on a triangle goes into its vertices, so those contacts press the edge's own vertices;
+the rule follows the mesh at any resolution, where a fixed distance to the edge would ask for
+more precision than the mesh bends with. A creased edge loses its bending stiffness for good,
 as the origami paper's Bullet model removes the bending springs along a fold line. Nothing
 outside the world can ask for a crease.
 """
@@ -19,15 +24,17 @@ import numpy as np
 class CreaseRule:
     angle_deg: float = 90.0
     force_n: float = 1.0
-    reach_m: float = 0.004
+    hold_s: float = 0.05
     period_steps: int = 5
 
 
 @dataclass
 class CreaseState:
-    """Which edges creased, and when (s of simulated time)."""
+    """Which edges creased, and when; which are bent and pressed now, since when (s of
+    simulated time)."""
 
     creased_at: dict[int, float] = field(default_factory=dict)
+    pressed_since: dict[int, float] = field(default_factory=dict)
 
 
 class CreaseModel:
@@ -46,6 +53,7 @@ class CreaseModel:
         self.edges = model.flex_edge[start : start + count].copy()
         self.flaps = model.flex_edgeflap[start : start + count].copy()
         self.interior = np.flatnonzero((self.flaps >= 0).all(axis=1))
+        self.around = _elements_around_edges(model, flex_id, self.edges)
         self.vert_start = model.flex_vertadr[flex_id]
         self.per_edge = model.flex_bending.size // model.flex_edge.shape[0]
         self.bend_start = start * self.per_edge
@@ -65,16 +73,18 @@ class CreaseModel:
         cos = np.sum(u * v, axis=1) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
         return 180.0 - np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
-    def finger_presses(self, data: mujoco.MjData) -> list[tuple[np.ndarray, float]]:
-        """(position, normal force) of every finger contact on this flex."""
-        presses = []
+    def finger_presses(self, data: mujoco.MjData) -> np.ndarray:
+        """Normal force of finger contacts on each element (triangle) of this flex (N)."""
+        presses = np.zeros(self.model.flex_elemnum[self.flex_id])
         geoms = data.contact.geom[: data.ncon]
         fingers = np.isin(geoms, self._finger_ids).any(axis=1)
-        on_flex = (data.contact.flex[: data.ncon] == self.flex_id).any(axis=1)
-        for i in np.flatnonzero(fingers & on_flex):
-            contact = data.contact[i]
-            mujoco.mj_contactForce(self.model, data, i, self._force)
-            presses.append((contact.pos.copy(), abs(float(self._force[0]))))
+        flex = data.contact.flex[: data.ncon]
+        elems = data.contact.elem[: data.ncon]
+        for i in np.flatnonzero(fingers & (flex == self.flex_id).any(axis=1)):
+            elem = int(elems[i][flex[i] == self.flex_id][0])
+            if elem >= 0:
+                mujoco.mj_contactForce(self.model, data, i, self._force)
+                presses[elem] += abs(float(self._force[0]))
         return presses
 
     def after_step(self, data: mujoco.MjData) -> list[int]:
@@ -83,31 +93,35 @@ class CreaseModel:
         if self._step % self.rule.period_steps:
             return []
         presses = self.finger_presses(data)
-        if not presses or sum(f for _, f in presses) < self.rule.force_n:
-            return []
-        angles = self.fold_angles_deg(data)
-        sharp = self.interior[angles > self.rule.angle_deg]
-        if sharp.size == 0:
-            return []
-        x = data.flexvert_xpos[self.vert_start :]
+        pressed: set[int] = set()
+        if presses.sum() >= self.rule.force_n:
+            sharp = self.interior[self.fold_angles_deg(data) > self.rule.angle_deg]
+            pressed = {int(e) for e in sharp
+                       if presses[self.around[e]].sum() >= self.rule.force_n}
+        now = float(data.time)
+        since = self.state.pressed_since
+        for edge in set(since) - pressed:
+            del since[edge]
         new = []
-        for edge in sharp:
-            if edge in self.state.creased_at:
-                continue
-            p, q = x[self.edges[edge, 0]], x[self.edges[edge, 1]]
-            near = sum(f for pos, f in presses if _segment_distance(pos, p, q) < self.rule.reach_m)
-            if near >= self.rule.force_n:
-                self.state.creased_at[int(edge)] = float(data.time)
+        for edge in sorted(pressed - set(self.state.creased_at)):
+            since.setdefault(edge, now)
+            if now - since[edge] >= self.rule.hold_s - 1e-9:
+                self.state.creased_at[edge] = now
                 first = self.bend_start + edge * self.per_edge
                 self.model.flex_bending[first : first + self.per_edge] = 0.0
-                new.append(int(edge))
+                new.append(edge)
         return new
 
     def creased_edges(self) -> list[int]:
         return sorted(self.state.creased_at)
 
 
-def _segment_distance(point: np.ndarray, p: np.ndarray, q: np.ndarray) -> float:
-    d = q - p
-    t = float(np.clip(np.dot(point - p, d) / np.dot(d, d), 0.0, 1.0))
-    return float(np.linalg.norm(point - (p + t * d)))
+def _elements_around_edges(model: mujoco.MjModel, flex_id: int, edges: np.ndarray) -> np.ndarray:
+    """(edges, elements) booleans: which elements share a vertex with each edge."""
+    start, count = model.flex_elemdataadr[flex_id], model.flex_elemnum[flex_id]
+    per = int(model.flex_dim[flex_id]) + 1
+    elements = model.flex_elem[start : start + per * count].reshape(count, per)
+    touches = np.zeros((model.flex_vertnum[flex_id], count), dtype=bool)
+    for slot in range(per):
+        touches[elements[:, slot], np.arange(count)] = True
+    return touches[edges[:, 0]] | touches[edges[:, 1]]

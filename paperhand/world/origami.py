@@ -51,7 +51,10 @@ class OrigamiParams(Params):
         "a finger pressing paper presses it onto the table instead of reaching past it"
     )
     crease_angle_deg: float = Field(90.0, gt=0, lt=180, description="crease rule: fold angle")
-    crease_force_n: float = Field(1.0, gt=0, description="crease rule: finger force nearby")
+    crease_force_n: float = Field(
+        1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
+    )
+    crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
     fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
 
 
@@ -86,7 +89,8 @@ class OrigamiWorld(SimWorld):
         }
         self.crease = CreaseModel(
             self.model, self.flex_id, finger_geoms,
-            CreaseRule(angle_deg=params.crease_angle_deg, force_n=params.crease_force_n),
+            CreaseRule(angle_deg=params.crease_angle_deg, force_n=params.crease_force_n,
+                       hold_s=params.crease_hold_s),
         )
         w, h = params.camera_size_px
         camera = CameraSpec(CAMERA, w, h, params.depth_noise_mm / 1000.0, params.rgb_noise)
