@@ -12,6 +12,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+MARKER_SIDE_MM = 20.0
+"""Side of the square colour marker a sheet carries at each marked point."""
+
 
 @dataclass(frozen=True)
 class SheetSpec:

@@ -95,8 +95,11 @@ class CornerTracker:
         self.markers = dict(markers)
         self.estimates: dict[str, CornerEstimate] = {}
         self.largest_px: dict[str, int] = {}
+        self.frame: Frame | None = None
+        """The frame of the last update."""
 
     def update(self, frame: Frame) -> dict[str, CornerEstimate]:
+        self.frame = frame
         sightings = find_markers(frame, set(self.markers.values()))
         for point, colour in self.markers.items():
             seen = sightings.get(colour)

@@ -21,6 +21,9 @@ RIGHT_FINGER_TORQUE_NM = (0.7, 0.7, 0.29, 0.29)
 PAD_FRICTION = 1.5
 NAIL_FRICTION = 0.15
 TIP_RADIUS_M = 0.006
+TIP_RGBA = "0.3 0.3 0.32 1"
+"""Grey urethane: outside every marker colour, so a fingertip is never seen as a marker (the
+skin tone it had before read as orange, the colour of corner A)."""
 CONTACT_SOLIMP = "0.9999 0.99999 0.001"
 CONTACT_SOLREF = "0.002 1"
 """Two 1 ms steps, the stiffest MuJoCo allows: with the default 20 ms a fingertip pressing
@@ -128,7 +131,7 @@ def _finger_xml(finger: Finger) -> str:
         f'<geom name="{tip_geom(finger.name)}" type="sphere" size="{TIP_RADIUS_M}" mass="0.005" '
         f'friction="{finger.friction} 0.005 0.0001" priority="2" solimp="{CONTACT_SOLIMP}" '
         f'solref="{CONTACT_SOLREF}" '
-        f'condim="3" rgba="0.85 0.55 0.4 1"/>'
+        f'condim="3" rgba="{TIP_RGBA}"/>'
         f'<site name="{tip_site(finger.name)}" size="0.002"/>'
         f'<site name="{finger.name}_ft_site" pos="0 0 0.02" size="0.001"/>'
         "</body>"

@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from paperhand.perception.colours import RGB
-from paperhand.sheet import SheetSpec
+from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 
 SHEET_NAME = "paper"
 TEXTURE_PX_PER_MM = 2
@@ -54,7 +54,7 @@ def union_jack(cells: int, size_m: tuple[float, float]) -> tuple[np.ndarray, np.
     return points, np.array(triangles)
 
 
-def marker_squares(sheet: SheetSpec, side_mm: float = 20.0) -> dict[str, tuple[float, ...]]:
+def marker_squares(sheet: SheetSpec, side_mm: float = MARKER_SIDE_MM) -> dict[str, tuple[float, ...]]:
     """Point name -> (x0, y0, x1, y1) mm of its marker square, inside the sheet."""
     w, h = sheet.size_mm
     squares = {}

@@ -6,9 +6,11 @@ import numpy as np
 from pydantic import Field
 
 from paperhand.behaviours.base import Condition
-from paperhand.behaviours.origami_vision import CAMERA, look
+from paperhand.behaviours.origami_vision import CAMERA, look, tracker
 from paperhand.behaviours.registry import PointName, condition
 from paperhand.params import Params
+from paperhand.perception.uncovered import cover_offset
+from paperhand.sheet import MARKER_SIDE_MM
 
 
 class CoincideParams(Params):
@@ -26,7 +28,19 @@ class CoincideParams(Params):
     label=lambda p: f"{p.points[0]}={p.points[1]}",
 )
 class Coincide(Condition[CoincideParams]):
-    """Two marked points of the sheet coincide, as the overhead camera measures them."""
+    """Two marked points of the sheet coincide, as the overhead camera measures them.
+
+    | markers seen                         | distance                                     |
+    |--------------------------------------|----------------------------------------------|
+    | both                                 | between their centroids                      |
+    | one hidden, last seen within a side  | the uncovered part of the hidden one's       |
+    | of the other                         | marker, over the marker side                 |
+    | one hidden farther away, or both     | between the centroids, last sightings kept   |
+
+    A marker lying on the one it should cover hides it: comparing its centroid with the hidden
+    one's last sighting would trust a stale position and a centroid that any finger over the
+    lying marker shifts.
+    """
 
     def evaluate(self) -> tuple[bool, str]:
         first, second = self.params.points
@@ -38,8 +52,16 @@ class Coincide(Condition[CoincideParams]):
         if self.params.in_plane:
             delta = delta[:2]
         distance_mm = float(np.linalg.norm(delta) * 1000.0)
-        self.context.signal(f"distance_{first}{second}_mm", distance_mm)
         stale = [p for p in (first, second) if seen[p].stale]
         note = f" ({', '.join(stale)} hidden, last seen)" if stale else ""
+        frame = tracker(self.context).frame
+        if len(stale) == 1 and distance_mm <= MARKER_SIDE_MM and frame is not None:
+            hidden = stale[0]
+            lying = second if hidden == first else first
+            offset = cover_offset(frame, self.context.sheet.markers[hidden],
+                                  seen[lying].position[:2], MARKER_SIDE_MM / 1000.0)
+            distance_mm = offset.width_m * 1000.0
+            note = f" (uncovered part of {hidden}'s marker under {lying}'s)"
+        self.context.signal(f"distance_{first}{second}_mm", distance_mm)
         message = f"{first}–{second} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
         return distance_mm <= self.params.within_mm, message

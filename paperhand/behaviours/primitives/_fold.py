@@ -22,10 +22,10 @@ from paperhand.behaviours.origami_vision import look
 from paperhand.behaviours.registry import PointName
 from paperhand.params import Params
 from paperhand.perception.corners import CornerEstimate
-from paperhand.sheet import SheetSpec
+from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 
 DUAL_ARM = ("dual-arm",)
-MARKER_INSET_M = 0.010
+MARKER_INSET_M = MARKER_SIDE_MM / 2000.0
 """A corner marker's centroid lies this far inside its corner along both edges."""
 NEAR_CREASE_M = 0.04
 PINCH, HOLD, PRESS = "m2", "g1", "m1"

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Generator, Iterator
 
 import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
+from paperhand.behaviours.origami_vision import tracker
 from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
     PINCH,
@@ -18,7 +19,9 @@ from paperhand.behaviours.primitives._fold import (
     fold_label,
 )
 from paperhand.behaviours.registry import primitive
+from paperhand.perception.uncovered import cover_offset
 from paperhand.robots.interface import ImpedanceSetpoint
+from paperhand.sheet import MARKER_SIDE_MM
 
 
 class AdjustCornersParams(FoldParams):
@@ -30,6 +33,13 @@ class AdjustCornersParams(FoldParams):
     max_looks: int = Field(40, gt=0, description="camera looks before giving up")
     flatten_mm: float = Field(0.0, ge=0, le=80, description="nail presses the flap this far in")
     flatten_force_n: float = Field(0.5, ge=0, le=3, description="force of that press")
+    cover_looks: int = Field(
+        12, ge=0, le=60, description="looks of the final alignment, which moves the corner "
+        "over what still shows of the target's marker (0: centroids only)"
+    )
+    cover_within_mm: float = Field(
+        0.3, gt=0, le=5, description="final alignment ends when less shows than this width"
+    )
 
 
 @primitive("adjust_corners", AdjustCornersParams, robots=DUAL_ARM, label=fold_label)
@@ -38,10 +48,11 @@ class AdjustCorners(ScriptedPrimitive):
 
     Each look compares the moving marker (visible, on the back of the flap) with the target
     marker (hidden under the flap by now: its last measurement, marked stale) in the table
-    plane and moves the pinch by a fraction of the error, lowering it step by step.
+    plane and moves the pinch by a fraction of the error, lowering it step by step. Once they
+    agree, the final alignment (:meth:`_cover`) covers what still shows of the target.
     """
 
-    max_duration_s = 20.0
+    max_duration_s = 30.0
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
@@ -72,8 +83,11 @@ class AdjustCorners(ScriptedPrimitive):
                 # The pinch ends where the corner is now: friction holds the fingertip a few
                 # mm short of the target the looks built up, and a later command to that arm
                 # would let it snap there, carrying the corner past its target.
+                cover = yield from self._cover(target)
                 self._command(PINCH, self.robot.fingertip_pose(PINCH).position)
-                self.feedback_message = f"{p.bring}–{p.onto} {error_mm:.2f} mm after {look_number}"
+                self.feedback_message = (
+                    f"{p.bring}–{p.onto} {error_mm:.2f} mm after {look_number} looks{cover}"
+                )
                 return
             step = error * p.gain
             limit = p.max_step_mm / 1000.0
@@ -83,6 +97,30 @@ class AdjustCorners(ScriptedPrimitive):
             target[2] = geometry.table_z + max(p.lower_to_mm / 1000.0, height * 0.6)
             yield from self.move({PINCH: target.copy()}, p.speed_mm_s, settle_s=0.1)
         yield self.fail(f"{p.bring} still {error_mm:.1f} mm from {p.onto} after {p.max_looks} looks")
+
+    def _cover(self, target: np.ndarray) -> Generator[None, None, str]:
+        """Move the corner over what still shows of the target's marker until (almost)
+        nothing shows. The centroids agree to within ``within_mm`` by now, but a finger over
+        part of the moving marker shifts its centroid by millimetres, and the hidden target's
+        centroid is its last sighting; the uncovered sliver is measured now, beside the flap."""
+        p = self.params
+        colour = self.context.sheet.markers[p.onto]
+        side = MARKER_SIDE_MM / 1000.0
+        offset = None
+        for look_number in range(p.cover_looks):
+            seen = self.look()
+            frame = tracker(self.context).frame
+            if p.bring not in seen or seen[p.bring].stale or frame is None:
+                return f"; {p.bring}'s marker hidden, no final alignment"
+            offset = cover_offset(frame, colour, seen[p.bring].position[:2], side)
+            self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
+            if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
+                return f"; {p.onto}'s marker covered after {look_number} more"
+            step = offset.direction * min(offset.width_m * p.gain, p.max_step_mm / 1000.0)
+            target[:2] += step
+            yield from self.move({PINCH: target.copy()}, p.speed_mm_s, settle_s=0.1)
+        shown = 0.0 if offset is None else offset.width_m * 1000
+        return f"; {shown:.1f} mm of {p.onto}'s marker still shows" if p.cover_looks else ""
 
     def _flatten(self, pinch: np.ndarray, geometry: FoldGeometry) -> Iterator[None]:
         """Press the flap's back flat behind the corner so that its marker faces the camera."""
