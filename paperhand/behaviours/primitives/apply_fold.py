@@ -28,6 +28,9 @@ from paperhand.robots.interface import ImpedanceSetpoint
 
 CONTACT_HEIGHT_M = 0.0062
 """Fingertip centre height that touches a sheet lying on the table (tip radius 6 mm)."""
+FOLD_HEIGHT_MAX_M = 0.06
+"""A fold of the 15 cm sheet stands at most 45 mm high (measured); anything the depth camera
+sees higher over the fold is a finger or a hand."""
 
 
 class ApplyFoldParams(FoldParams):
@@ -45,10 +48,19 @@ class ApplyFoldParams(FoldParams):
         "the crease; negative: toward `onto`)"
     )
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
-    strokes: int = Field(1, ge=1, le=6, description="passes along the crease")
+    strokes: int = Field(1, ge=0, le=6, description="passes along the crease after the sweeps")
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
-    ridge_stamps: bool = Field(True, description="stamp the loop's ridge before stroking")
-    stamp_spacing_mm: float = Field(15.0, gt=2, le=100, description="between presses on the crease")
+    sweep_spacing_mm: float = Field(
+        15.0, gt=2, le=100, description="sweeps cross the crease at most this far apart"
+    )
+    nose_inset_mm: float = Field(
+        3.0, ge=0, le=30, description="sweeps end this far inside the fold's outer edge, its nose"
+    )
+    nose_height_mm: float = Field(
+        4.0, gt=0, le=30, description="the nose: the outermost point across the fold standing "
+        "this high above the table"
+    )
+    hold_at_nose_s: float = Field(0.6, gt=0, le=5, description="press at the end of each sweep")
     end_margin_mm: float = Field(4.0, ge=0, le=30, description="stroke stops short of the ends")
     mass_kg: float = Field(0.5, gt=0, description="impedance mass M_d")
     damping_ns_m: float = Field(60.0, gt=0, description="impedance damping D_d")
@@ -62,12 +74,13 @@ class ApplyFold(ScriptedPrimitive):
     The layers are pinned before anything lets go, so the uncreased fold never springs open:
     with the pinching hand's arm held still, the nail holds both layers beyond the holders
     while they slide out from between the layers; two fingers of the holding hand pin the
-    layers from above; the pinch opens and leaves. The nail stamps the loop's ridge along the
-    crease, strokes the fold where the camera sees it, and everything lifts. The
-    pins and the nail are on different arms, so the stroke never drags a pin.
+    layers from above; the pinch opens and leaves. Then the nail sweeps the loop into the
+    crease, middle first and outward (:meth:`_sweep`), strokes the fold where the camera sees
+    it, and everything lifts. The pins and the nail are on different arms, so no sweep or
+    stroke drags a pin.
     """
 
-    max_duration_s = 90.0
+    max_duration_s = 180.0
 
     def script(self) -> Iterator[Status | None]:
         p = self.params
@@ -84,7 +97,10 @@ class ApplyFold(ScriptedPrimitive):
         if anchored:
             yield from self._lift(PRESS)
             self.robot.hold_wrist(PINCH, False)
-        force = yield from self._crease(geometry)
+        force = 0.0
+        for along in self._sweep_positions(geometry):
+            force = max(force, (yield from self._sweep(geometry, along)))
+        yield from self._strokes(geometry)
         yield from self._lift(PRESS, release=True)
         for tip in (HOLD, SECOND_HOLD):
             yield from self._lift(tip, release=True)
@@ -147,42 +163,72 @@ class ApplyFold(ScriptedPrimitive):
         yield from self.move({PINCH: here + away + up(0.05)}, 40.0, settle_s=0.1)
         self.release(PINCH)
 
-    def _crease(self, geometry: FoldGeometry) -> Generator[None, None, float]:
-        """Stamp the loop flat along the crease, middle first and outward, then stroke the
-        crease end to end. Each stamp comes straight down on the loop's ridge, the highest
-        point across the fold that the depth camera sees there: on the ridge the paper is
-        level, so pressing it flattens the loop instead of pushing the sheet sideways."""
+    def _sweep_positions(self, geometry: FoldGeometry) -> list[float]:
+        """Where the sweeps cross the crease (m from its middle along it): evenly from end to
+        end at most ``sweep_spacing_mm`` apart, middle first and outward."""
         p = self.params
-        inside = -p.crease_inset_mm / 1000.0
         half = geometry.reach_m - p.end_margin_mm / 1000.0
-        spacing = p.stamp_spacing_mm / 1000.0
-        count = int(half // spacing)
-        order = [0.0] + [sign * k * spacing for k in range(1, count + 1) for sign in (1, -1)]
-        across = np.linspace(-geometry.reach_m + (p.pin_mm + 10.0) / 1000.0, 0.02, 25)
-        force = 0.0
-        for along in order if p.ridge_stamps else []:
-            profile = [geometry.point(t, along, 0.0) for t in across]
-            seen = heights_above(self.robot.camera_frame(CAMERA),
-                                 np.array([q[:2] for q in profile]))
-            if np.all(np.isnan(seen)):
-                continue
-            ridge = int(np.nanargmax(seen))
-            spot = geometry.point(min(float(across[ridge]), inside), along, CONTACT_HEIGHT_M)
-            travel = float(np.nanmax(seen)) + 0.02
-            yield from self.move({PRESS: spot * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
-            yield from self.move({PRESS: spot}, p.speed_mm_s, settle_s=0.0)
-            self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
-            yield from self.wait(0.3)
-            force = max(force, float(self.robot.fingertip_force(PRESS)[2]))
-            self.robot.set_impedance(PRESS, None)
-            yield from self.move({PRESS: spot + up(0.004)}, p.speed_mm_s, settle_s=0.0)
+        count = int(np.ceil(2 * half / (p.sweep_spacing_mm / 1000.0))) + 1
+        positions = np.linspace(-half, half, count).tolist()
+        return sorted(positions, key=lambda a: (round(abs(a), 6), -a))
+
+    def _sweep(self, geometry: FoldGeometry, along: float) -> Generator[None, None, float]:
+        """Push the loop into the crease at ``along``: the nail comes down on the flap by the
+        pins, slides across the fold under impedance to just inside its nose, presses there
+        and lifts straight up. Pressed from above the loop only dents and stands up again;
+        swept, its slack runs ahead of the nail into the nose, which bends sharp under it.
+        Returns the force at the nose (0 where the camera sees no fold standing)."""
+        p = self.params
+        found = self._inside_nose(geometry, along)
+        if found is None:
+            return 0.0
+        end, travel = found
+        flap_edge = -(geometry.reach_m - abs(along)) + 0.01
+        start_t = max(flap_edge, -geometry.reach_m + (p.pin_mm + 10.0) / 1000.0)
+        start = geometry.point(start_t, along, CONTACT_HEIGHT_M)
+        yield from self.move({PRESS: start * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start + up(0.01)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
+        self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
+        yield from self.wait(0.2)
+        yield from self.move({PRESS: end}, p.speed_mm_s, settle_s=0.0)
+        yield from self.wait(p.hold_at_nose_s)
+        force = float(self.robot.fingertip_force(PRESS)[2])
+        self.robot.set_impedance(PRESS, None)
+        here = self.robot.fingertip_pose(PRESS).position
+        yield from self.move({PRESS: here * [1, 1, 0] + up(travel)}, 40.0, settle_s=0.0)
+        return force
+
+    def _strokes(self, geometry: FoldGeometry) -> Iterator[None]:
+        """Stroke the crease end to end under impedance where the camera sees the fold now."""
+        p = self.params
+        if not p.strokes:
+            return
+        half = geometry.reach_m - p.end_margin_mm / 1000.0
         line = self._seen_fold(geometry)
         yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
                                keep_height=False)
         for _ in range(p.strokes):
             for end in (half, -half, 0.0):
                 yield from self.move({PRESS: line(end)}, p.speed_mm_s)
-        return force
+
+    def _inside_nose(
+        self, geometry: FoldGeometry, along: float
+    ) -> tuple[np.ndarray, float] | None:
+        """Where a sweep at ``along`` ends: ``nose_inset_mm`` inside the outermost point the
+        depth camera sees standing ``nose_height_mm`` above the table; and the height to travel
+        at, clear of the loop. None where the camera sees no fold standing."""
+        p = self.params
+        across = np.linspace(-geometry.reach_m + (p.pin_mm + 10.0) / 1000.0, 0.02, 36)
+        profile = np.array([geometry.point(t, along, 0.0)[:2] for t in across])
+        heights = heights_above(self.robot.camera_frame(CAMERA), profile) - geometry.table_z
+        paper = heights <= FOLD_HEIGHT_MAX_M  # higher up the camera sees the robot's own hand
+        standing = np.flatnonzero(paper & (heights > p.nose_height_mm / 1000.0))
+        if standing.size == 0:
+            return None
+        nose = float(across[standing[-1]])
+        spot = geometry.point(nose - p.nose_inset_mm / 1000.0, along, CONTACT_HEIGHT_M)
+        return spot, geometry.table_z + float(np.max(heights[paper])) + 0.02
 
     def _seen_fold(self, geometry: FoldGeometry) -> Callable[[float], np.ndarray]:
         """Stroke positions along the fold as the camera sees it now (the folded sheet's

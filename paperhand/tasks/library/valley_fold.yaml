@@ -5,7 +5,7 @@ description: >
   B-D so that corner C lands on corner A.
 robot: dual-arm
 params:
-  timeout_s: {type: number, default: 120}
+  timeout_s: {type: number, default: 240}
 world:
   name: origami-table
   with: {fold: [C, A]}   # the corners whose ground-truth distance is reported

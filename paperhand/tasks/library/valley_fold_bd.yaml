@@ -3,7 +3,7 @@ name: valley-fold-bd
 description: A valley fold along the other diagonal, A-C, bringing corner B onto corner D.
 robot: dual-arm
 params:
-  timeout_s: {type: number, default: 120}
+  timeout_s: {type: number, default: 240}
 world:
   name: origami-table
   with: {fold: [B, D]}   # the corners whose ground-truth distance is reported
