@@ -3,10 +3,15 @@ which way to move it."""
 
 import numpy as np
 import pytest
+from doubles import ScriptedHandArm
 
+from paperhand.behaviours.conditions.coincide import Coincide, CoincideParams
+from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.origami_vision import look
 from paperhand.perception.colours import RGB
 from paperhand.perception.uncovered import cover_offset
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
+from paperhand.sheet import SheetSpec
 
 DOWN = np.array([0.0, 1.0, 0.0, 0.0])
 SIDE_M = 0.02
@@ -49,3 +54,43 @@ def test_marker_colour_elsewhere_in_the_image_is_not_counted():
     frame, lying = _frame((0, 0))
     frame.rgb[5:15, 5:15] = np.array(RGB["orange"]) * 255  # 19 cm away
     assert cover_offset(frame, "orange", lying, SIDE_M).width_m == 0.0
+
+
+class _Camera(ScriptedHandArm):
+    """A dual-arm stand-in whose camera shows prepared frames, one per look."""
+
+    def __init__(self, frames: list[Frame]) -> None:
+        super().__init__()
+        self.frames = frames
+
+    @property
+    def name(self) -> str:
+        return "dual-arm"
+
+    def camera_frame(self, camera: str) -> Frame:
+        return self.frames.pop(0)
+
+
+def _coincide(frames: list[Frame]) -> tuple[bool, str]:
+    context = RunContext(robot=_Camera(frames), sheet=SheetSpec.square())
+    node = Coincide("coincide", CoincideParams(points=("C", "A"), within_mm=3))
+    node.setup(context=context)
+    for _ in frames[:-1]:
+        look(context)  # earlier looks: A seen before the flap covered it
+    return node.evaluate()
+
+
+def _a_alone() -> Frame:
+    """A seen before the flap covered it; C's marker elsewhere."""
+    frame, _ = _frame((0, 0))
+    frame.rgb[:] = 235
+    frame.rgb[50:58, 70:78] = np.array(RGB["orange"]) * 255
+    frame.rgb[10:18, 10:18] = np.array(RGB["yellow"]) * 255
+    return frame
+
+
+def test_coincide_measures_a_covered_marker_by_what_still_shows_of_it():
+    holds, message = _coincide([_a_alone(), _frame((2, 0))[0]])  # C on A, 2 px (5 mm) off
+    assert not holds and "5.00 mm" in message and "uncovered part of A's marker" in message
+    holds, message = _coincide([_a_alone(), _frame((0, 0))[0]])
+    assert holds and "0.00 mm" in message
