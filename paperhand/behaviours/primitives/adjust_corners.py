@@ -80,10 +80,10 @@ class AdjustCorners(ScriptedPrimitive):
             self.context.signal(f"adjust_{p.bring}{p.onto}_mm", error_mm)
             low = target[2] - geometry.table_z <= p.lower_to_mm / 1000.0 + 1e-4
             if error_mm <= p.within_mm and low:
+                cover = yield from self._cover(target)
                 # The pinch ends where the corner is now: friction holds the fingertip a few
                 # mm short of the target the looks built up, and a later command to that arm
                 # would let it snap there, carrying the corner past its target.
-                cover = yield from self._cover(target)
                 self._command(PINCH, self.robot.fingertip_pose(PINCH).position)
                 self.feedback_message = (
                     f"{p.bring}–{p.onto} {error_mm:.2f} mm after {look_number} looks{cover}"

@@ -47,7 +47,7 @@ class ApplyFoldParams(FoldParams):
         16.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
         "the crease; negative: toward `onto`)"
     )
-    speed_mm_s: float = Field(25.0, gt=0, le=100, description="stroke speed")
+    speed_mm_s: float = Field(25.0, gt=0, le=100, description="speed of sweeps and strokes")
     strokes: int = Field(1, ge=0, le=6, description="passes along the crease after the sweeps")
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
     sweep_spacing_mm: float = Field(
@@ -61,7 +61,9 @@ class ApplyFoldParams(FoldParams):
         "this high above the table"
     )
     hold_at_nose_s: float = Field(0.6, gt=0, le=5, description="press at the end of each sweep")
-    end_margin_mm: float = Field(4.0, ge=0, le=30, description="stroke stops short of the ends")
+    end_margin_mm: float = Field(
+        4.0, ge=0, le=30, description="sweeps and strokes stay this far inside the crease's ends"
+    )
     mass_kg: float = Field(0.5, gt=0, description="impedance mass M_d")
     damping_ns_m: float = Field(60.0, gt=0, description="impedance damping D_d")
     stiffness_n_m: float = Field(30.0, ge=0, description="impedance stiffness K_d")
@@ -98,7 +100,9 @@ class ApplyFold(ScriptedPrimitive):
             yield from self._lift(PRESS)
             self.robot.hold_wrist(PINCH, False)
         force = 0.0
-        for along in self._sweep_positions(geometry):
+        sweeps = self._sweep_positions(geometry)
+        for number, along in enumerate(sweeps, start=1):
+            self.feedback_message = f"sweeping the loop into the crease, {number}/{len(sweeps)}"
             force = max(force, (yield from self._sweep(geometry, along)))
         yield from self._strokes(geometry)
         yield from self._lift(PRESS, release=True)
