@@ -4,6 +4,7 @@ two layers, and an arm that holds still while one of its fingers moves."""
 import numpy as np
 
 from paperhand.behaviours.primitives._fold import FoldGeometry
+from paperhand.behaviours.primitives.apply_fold import ApplyFold, ApplyFoldParams
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 from paperhand.sheet import SheetSpec
@@ -94,3 +95,14 @@ def test_fold_edge_finds_the_straight_edge_of_the_sheet_near_the_expected_line()
     point, direction = found
     assert abs(abs(direction @ np.array([1, 1]) / np.sqrt(2)) - 1) < 0.01
     assert abs((point[0] - point[1]) - c) < 0.002
+
+
+def test_sweeps_cover_the_crease_end_to_end_middle_first():
+    node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
+    positions = node._sweep_positions(_diagonal_fold())
+    assert positions[0] == 0.0
+    assert np.all(np.diff(np.abs(positions)) > -1e-9)  # outward from the middle
+    ends = 0.106 - 0.004  # end_margin_mm
+    assert np.isclose(min(positions), -ends) and np.isclose(max(positions), ends)
+    gaps = np.diff(sorted(positions))
+    assert gaps.max() <= 0.015 + 1e-9 and np.allclose(gaps, gaps[0])
