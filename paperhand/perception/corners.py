@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import cv2
 import numpy as np
@@ -60,10 +61,12 @@ def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
     )
 
 
-def deproject(u: float, v: float, depth_m: float, intr: CameraIntrinsics) -> np.ndarray:
-    """Pixel (u, v) at a depth along the optical axis -> point in the base frame."""
-    ray = np.array([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, 1.0]) * depth_m
-    return intr.pose.position + rotation_from_quaternion(intr.pose.quaternion) @ ray
+def deproject(u: Any, v: Any, depth_m: Any, intr: CameraIntrinsics) -> np.ndarray:
+    """Pixel (u, v) at a depth along the optical axis -> point in the base frame; arrays of
+    pixels give an (N, 3) array of points."""
+    ray = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones_like(depth_m)])
+    rotation = rotation_from_quaternion(intr.pose.quaternion)
+    return intr.pose.position + np.einsum("ij,j...->...i", rotation, ray * depth_m)
 
 
 def find_markers(frame: Frame, colours: set[str]) -> dict[str, MarkerSighting]:

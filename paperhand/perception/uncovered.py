@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 
 from paperhand.perception.colours import PALETTE
-from paperhand.perception.corners import colour_mask, rotation_from_quaternion
+from paperhand.perception.corners import colour_mask, deproject
 from paperhand.robots.interface import Frame
 
 
@@ -40,9 +40,7 @@ def uncovered(frame: Frame, colour: str, near_xy: np.ndarray, radius_m: float) -
         return None
     intr = frame.intrinsics
     depth = frame.depth[rows, cols].astype(float)
-    rays = np.stack([(cols - intr.cx) / intr.fx, (rows - intr.cy) / intr.fy, np.ones_like(depth)])
-    points = (rotation_from_quaternion(intr.pose.quaternion) @ (rays * depth)).T
-    points += intr.pose.position
+    points = deproject(cols, rows, depth, intr)
     near = np.linalg.norm(points[:, :2] - np.asarray(near_xy)[:2], axis=1) <= radius_m
     if not near.any():
         return None

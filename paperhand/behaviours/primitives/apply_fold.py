@@ -170,9 +170,8 @@ class ApplyFold(ScriptedPrimitive):
     def _sweep_positions(self, geometry: FoldGeometry) -> list[float]:
         """Where the sweeps cross the crease (m from its middle along it): evenly from end to
         end at most ``sweep_spacing_mm`` apart, middle first and outward."""
-        p = self.params
-        half = geometry.reach_m - p.end_margin_mm / 1000.0
-        count = int(np.ceil(2 * half / (p.sweep_spacing_mm / 1000.0))) + 1
+        half = self._half_crease(geometry)
+        count = int(np.ceil(2 * half / (self.params.sweep_spacing_mm / 1000.0))) + 1
         positions = np.linspace(-half, half, count).tolist()
         return sorted(positions, key=lambda a: (round(abs(a), 6), -a))
 
@@ -188,8 +187,7 @@ class ApplyFold(ScriptedPrimitive):
             return 0.0
         end, travel = found
         flap_edge = -(geometry.reach_m - abs(along)) + 0.01
-        start_t = max(flap_edge, -geometry.reach_m + (p.pin_mm + 10.0) / 1000.0)
-        start = geometry.point(start_t, along, CONTACT_HEIGHT_M)
+        start = geometry.point(max(flap_edge, self._beyond_pins(geometry)), along, CONTACT_HEIGHT_M)
         yield from self.move({PRESS: start * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
         yield from self.move({PRESS: start + up(0.01)}, 80.0, settle_s=0.0)
         yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
@@ -208,13 +206,21 @@ class ApplyFold(ScriptedPrimitive):
         p = self.params
         if not p.strokes:
             return
-        half = geometry.reach_m - p.end_margin_mm / 1000.0
+        half = self._half_crease(geometry)
         line = self._seen_fold(geometry)
         yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
                                keep_height=False)
         for _ in range(p.strokes):
             for end in (half, -half, 0.0):
                 yield from self.move({PRESS: line(end)}, p.speed_mm_s)
+
+    def _half_crease(self, geometry: FoldGeometry) -> float:
+        """How far sweeps and strokes reach from the crease's middle along it (m)."""
+        return geometry.reach_m - self.params.end_margin_mm / 1000.0
+
+    def _beyond_pins(self, geometry: FoldGeometry) -> float:
+        """Across the fold (m from the crease), 10 mm past the pins toward it."""
+        return -geometry.reach_m + (self.params.pin_mm + 10.0) / 1000.0
 
     def _inside_nose(
         self, geometry: FoldGeometry, along: float
@@ -223,7 +229,7 @@ class ApplyFold(ScriptedPrimitive):
         depth camera sees standing ``nose_height_mm`` above the table; and the height to travel
         at, clear of the loop. None where the camera sees no fold standing."""
         p = self.params
-        across = np.linspace(-geometry.reach_m + (p.pin_mm + 10.0) / 1000.0, 0.02, 36)
+        across = np.linspace(self._beyond_pins(geometry), 0.02, 36)
         profile = np.array([geometry.point(t, along, 0.0)[:2] for t in across])
         heights = heights_above(self.robot.camera_frame(CAMERA), profile) - geometry.table_z
         paper = heights <= FOLD_HEIGHT_MAX_M  # higher up the camera sees the robot's own hand
