@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import cv2
 import numpy as np
@@ -61,7 +60,10 @@ def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
     )
 
 
-def deproject(u: Any, v: Any, depth_m: Any, intr: CameraIntrinsics) -> np.ndarray:
+def deproject(
+    u: float | np.ndarray, v: float | np.ndarray, depth_m: float | np.ndarray,
+    intr: CameraIntrinsics,
+) -> np.ndarray:
     """Pixel (u, v) at a depth along the optical axis -> point in the base frame; arrays of
     pixels give an (N, 3) array of points."""
     ray = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones_like(depth_m)])
