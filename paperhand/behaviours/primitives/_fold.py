@@ -190,18 +190,19 @@ class ScriptedPrimitive(Primitive):
         yield from self.wait(settle_s)
 
     def holders_leave(self, geometry: FoldGeometry, lift_m: float) -> Iterator[None]:
-        """The holding fingers rise ``lift_m`` off the layer under them, slide out from between
-        the layers together and go up; the fold has no holder under it afterwards."""
+        """The holding fingers rise ``lift_m`` off the layer under them, each slides out from
+        between the layers by its own way out (:meth:`FoldGeometry.way_out`) and they go up;
+        the fold has no holder under it afterwards."""
         holders = list(self.context.memory.get("hold", {}))
         if not holders:
             return
         here = {t: self.robot.fingertip_pose(t).position.copy() for t in holders}
         for tip in holders:
             self.robot.set_impedance(tip, None)
-        out = geometry.way_out(np.mean(list(here.values()), axis=0))
+        out = {t: h + geometry.way_out(h) for t, h in here.items()}
         yield from self.move({t: h + up(lift_m) for t, h in here.items()}, 10.0, settle_s=0.0)
-        yield from self.move({t: h + out + up(lift_m) for t, h in here.items()}, 20.0, 0.0)
-        yield from self.move({t: h + out + up(0.04) for t, h in here.items()}, 40.0, 0.0)
+        yield from self.move({t: o + up(lift_m) for t, o in out.items()}, 20.0, 0.0)
+        yield from self.move({t: o + up(0.04) for t, o in out.items()}, 40.0, 0.0)
         self.context.memory["hold"] = {}
 
     def wait(self, seconds: float) -> Iterator[None]:

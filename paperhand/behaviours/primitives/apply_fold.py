@@ -44,8 +44,8 @@ class ApplyFoldParams(FoldParams):
         4.0, ge=0, le=20, description="holders rise this much off the layer before sliding out"
     )
     anchor_gap_mm: float = Field(
-        16.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
-        "the crease; negative: toward `onto`)"
+        -20.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
+        "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
     )
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="speed of sweeps and strokes")
     strokes: int = Field(1, ge=0, le=6, description="passes along the crease after the sweeps")
