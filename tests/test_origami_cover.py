@@ -94,3 +94,10 @@ def test_coincide_measures_a_covered_marker_by_what_still_shows_of_it():
     assert not holds and "5.00 mm" in message and "uncovered part of A's marker" in message
     holds, message = _coincide([_a_alone(), _frame((0, 0))[0]])
     assert holds and "0.00 mm" in message
+
+
+def test_coincide_finds_the_lying_marker_under_a_finger_by_what_shows_of_it():
+    covered, _ = _frame((2, 0))
+    covered.rgb[50:54, 72:80] = 150  # a grey fingertip over half of C's marker: C is stale too
+    holds, message = _coincide([_a_alone(), covered])
+    assert not holds and "5.00 mm" in message and "uncovered part of A's marker" in message

@@ -102,12 +102,23 @@ class CornerTracker:
         self.largest_px: dict[str, int] = {}
         self.frame: Frame | None = None
         """The frame of the last update."""
+        self.showing: dict[str, MarkerSighting] = {}
+        """Each marker as it shows in the last frame, partly covered ones included: near
+        enough to say where to look beside it, too biased to measure it by."""
+
+    def shown_fraction(self, point: str) -> float:
+        """How much of the point's marker shows in the last frame, of the most it ever did."""
+        glimpse = self.showing.get(point)
+        return 0.0 if glimpse is None else glimpse.pixels / self.largest_px[point]
 
     def update(self, frame: Frame) -> dict[str, CornerEstimate]:
         self.frame = frame
         sightings = find_markers(frame, set(self.markers.values()))
+        self.showing = {}
         for point, colour in self.markers.items():
             seen = sightings.get(colour)
+            if seen is not None and seen.position is not None:
+                self.showing[point] = seen
             if seen is not None:
                 self.largest_px[point] = max(self.largest_px.get(point, 0), seen.pixels)
                 if seen.pixels < PARTIAL * self.largest_px[point]:

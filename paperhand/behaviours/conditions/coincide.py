@@ -9,6 +9,7 @@ from paperhand.behaviours.base import Condition
 from paperhand.behaviours.origami_vision import CAMERA, look, tracker
 from paperhand.behaviours.registry import PointName, condition
 from paperhand.params import Params
+from paperhand.perception.corners import CornerEstimate, CornerTracker
 from paperhand.perception.uncovered import cover_offset
 from paperhand.sheet import MARKER_SIDE_MM
 
@@ -34,8 +35,10 @@ class Coincide(Condition[CoincideParams]):
     |--------------------------------------|----------------------------------------------|
     | both                                 | between their centroids                      |
     | one hidden, last seen within a side  | the uncovered part of the hidden one's       |
-    | of the other                         | marker, over the marker side                 |
-    | one hidden farther away, or both     | between the centroids, last sightings kept   |
+    | of the other (which may show only in | marker, over the marker side                 |
+    | part, under a finger)                |                                              |
+    | one hidden farther away, or neither  | between the centroids, last sightings kept   |
+    | shows at all                         |                                              |
 
     A marker lying on the one it should cover hides it: comparing its centroid with the hidden
     one's last sighting would trust a stale position and a centroid that any finger over the
@@ -54,14 +57,34 @@ class Coincide(Condition[CoincideParams]):
         distance_mm = float(np.linalg.norm(delta) * 1000.0)
         stale = [p for p in (first, second) if seen[p].stale]
         note = f" ({', '.join(stale)} hidden, last seen)" if stale else ""
-        frame = tracker(self.context).frame
-        if len(stale) == 1 and distance_mm <= MARKER_SIDE_MM and frame is not None:
-            hidden = stale[0]
-            lying = second if hidden == first else first
-            offset = cover_offset(frame, self.context.sheet.markers[hidden],
-                                  seen[lying].position[:2], MARKER_SIDE_MM / 1000.0)
+        corners = tracker(self.context)
+        lying = self._lying_on_hidden(seen, corners)
+        if lying is not None and corners.frame is not None:
+            hidden, on_top, where = lying
+            offset = cover_offset(corners.frame, self.context.sheet.markers[hidden], where,
+                                  MARKER_SIDE_MM / 1000.0)
             distance_mm = offset.width_m * 1000.0
-            note = f" (uncovered part of {hidden}'s marker under {lying}'s)"
+            note = f" (uncovered part of {hidden}'s marker under {on_top}'s)"
         self.context.signal(f"distance_{first}{second}_mm", distance_mm)
         message = f"{first}–{second} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
         return distance_mm <= self.params.within_mm, message
+
+    def _lying_on_hidden(
+        self, seen: dict[str, CornerEstimate], corners: CornerTracker
+    ) -> tuple[str, str, np.ndarray] | None:
+        """The hidden point, the point whose marker lies on it (the one showing more of its
+        marker) and where that marker shows now, when the hidden one was last seen within a
+        marker side of it. Partly covered by a finger, the lying marker still says where to
+        look beside it."""
+        hidden, lying = sorted(self.params.points, key=corners.shown_fraction)
+        if not seen[hidden].stale:
+            return None
+        if not seen[lying].stale:
+            where = seen[lying].position
+        elif lying in corners.showing and corners.showing[lying].position is not None:
+            where = corners.showing[lying].position
+        else:
+            return None
+        if np.linalg.norm(seen[hidden].position[:2] - where[:2]) * 1000.0 > MARKER_SIDE_MM:
+            return None
+        return hidden, lying, where[:2]

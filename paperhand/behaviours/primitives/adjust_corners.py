@@ -108,11 +108,12 @@ class AdjustCorners(ScriptedPrimitive):
         side = MARKER_SIDE_MM / 1000.0
         offset = None
         for look_number in range(p.cover_looks):
-            seen = self.look()
-            frame = tracker(self.context).frame
-            if p.bring not in seen or seen[p.bring].stale or frame is None:
+            self.look()
+            corners = tracker(self.context)
+            lying = corners.showing.get(p.bring)
+            if lying is None or lying.position is None or corners.frame is None:
                 return f"; {p.bring}'s marker hidden, no final alignment"
-            offset = cover_offset(frame, colour, seen[p.bring].position[:2], side)
+            offset = cover_offset(corners.frame, colour, lying.position[:2], side)
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
             if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
                 return f"; {p.onto}'s marker covered after {look_number} more"
