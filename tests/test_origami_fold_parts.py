@@ -49,23 +49,15 @@ def test_a_finger_near_a_corner_leaves_across_the_nearest_edge():
     assert np.allclose(out, [0.0, -0.020, 0.0])
 
 
-def test_holders_where_the_fold_places_them_leave_across_two_edges_away_from_the_crease():
+def test_holders_by_the_crease_leave_across_two_edges_away_from_it():
     geometry = _diagonal_fold()
-    holders = [geometry.point(-0.055, side * 0.015, 0.006) for side in (1.0, -1.0)]
+    holders = [geometry.point(-0.030, side * 0.015, 0.006) for side in (1.0, -1.0)]
     outs = [geometry.way_out(h) for h in holders]
     assert all(float(o[:2] @ geometry.toward) < 0 for o in outs)
     assert float(outs[0][:2] @ geometry.along) > 0 > float(outs[1][:2] @ geometry.along)
     for hold, out in zip(holders, outs, strict=True):
-        assert np.linalg.norm(out) < 0.045
+        assert abs(np.linalg.norm(out) - ((0.075 * np.sqrt(2) - 0.030 - 0.015) / np.sqrt(2) + 0.015)) < 1e-9
         assert max(abs(hold[:2] + out[:2])) > 0.075  # off the sheet
-
-
-def test_a_finger_by_the_crease_leaves_along_the_hollow_of_the_loop():
-    geometry = _diagonal_fold()
-    hold = np.r_[-geometry.toward * 0.008 + geometry.along * 0.010, 0.006]
-    out = geometry.way_out(hold)
-    assert np.allclose(out[:2] / np.linalg.norm(out[:2]), geometry.along)
-    assert abs(np.linalg.norm(out) - (0.106 - 0.010 + 0.02)) < 1e-9
 
 
 def test_a_held_wrist_stays_put_while_its_other_finger_moves():

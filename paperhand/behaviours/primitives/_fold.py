@@ -27,7 +27,6 @@ from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 DUAL_ARM = ("dual-arm",)
 MARKER_INSET_M = MARKER_SIDE_MM / 2000.0
 """A corner marker's centroid lies this far inside its corner along both edges."""
-NEAR_CREASE_M = 0.04
 PINCH, HOLD, PRESS = "m2", "g1", "m1"
 SECOND_HOLD = "g2"
 """With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
@@ -99,13 +98,10 @@ class FoldGeometry:
         return best
 
     def way_out(self, position: np.ndarray) -> np.ndarray:
-        """How a finger gets out from between the two layers: along the hollow of the loop to
-        the crease's nearer end when it sits by the crease, else across the nearest edge."""
-        offset = position[:2] - self.mid
-        if abs(float(offset @ self.toward)) < NEAR_CREASE_M:
-            along = float(offset @ self.along)
-            side = 1.0 if along >= 0 else -1.0
-            return np.r_[self.along * side * (self.reach_m - abs(along) + 0.02), 0.0]
+        """How a finger gets out from between the two layers: straight across the sheet edge
+        nearest it, 15 mm past it. Not along the loop's hollow to the crease's end, even from
+        beside the crease: where the loop's ends curl in, a finger there drags the bottom
+        layer out from under the flap."""
         normal, distance = self.exit_direction(position)
         return np.r_[normal * (distance + 0.015), 0.0]
 

@@ -26,9 +26,7 @@ class InitialPositioningParams(FoldParams):
     hover_mm: float = Field(25.0, gt=0, description="height above the table to wait at")
     speed_mm_s: float = Field(60.0, gt=0, le=100, description="fingertip travel speed")
     hold_from_crease_mm: float = Field(
-        55.0, gt=0, description="holding fingers: distance from the crease on the `onto` side "
-        "(far from it, so that they leave the folded layers across the sheet's edges, clear "
-        "of the loop)"
+        30.0, gt=0, description="holding fingers: distance from the crease on the `onto` side"
     )
     hold_spread_mm: float = Field(
         30.0, ge=0, le=60, description="two holding fingers this far apart along the crease (0: one)"
