@@ -53,10 +53,11 @@ def test_holders_by_the_crease_leave_across_two_edges_away_from_it():
     geometry = _diagonal_fold()
     holders = [geometry.point(-0.030, side * 0.015, 0.006) for side in (1.0, -1.0)]
     outs = [geometry.way_out(h) for h in holders]
+    to_edge = (0.075 * np.sqrt(2) - 0.030 - 0.015) / np.sqrt(2)  # AB and AD run at 45°
     assert all(float(o[:2] @ geometry.toward) < 0 for o in outs)
     assert float(outs[0][:2] @ geometry.along) > 0 > float(outs[1][:2] @ geometry.along)
     for hold, out in zip(holders, outs, strict=True):
-        assert abs(np.linalg.norm(out) - ((0.075 * np.sqrt(2) - 0.030 - 0.015) / np.sqrt(2) + 0.015)) < 1e-9
+        assert abs(np.linalg.norm(out) - (to_edge + 0.015)) < 1e-9
         assert max(abs(hold[:2] + out[:2])) > 0.075  # off the sheet
 
 

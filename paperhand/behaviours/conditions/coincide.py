@@ -79,10 +79,11 @@ class Coincide(Condition[CoincideParams]):
         hidden, lying = sorted(self.params.points, key=corners.shown_fraction)
         if not seen[hidden].stale:
             return None
+        glimpse = corners.showing.get(lying)
         if not seen[lying].stale:
             where = seen[lying].position
-        elif lying in corners.showing and corners.showing[lying].position is not None:
-            where = corners.showing[lying].position
+        elif glimpse is not None and glimpse.position is not None:
+            where = glimpse.position
         else:
             return None
         if np.linalg.norm(seen[hidden].position[:2] - where[:2]) * 1000.0 > MARKER_SIDE_MM:
