@@ -71,9 +71,10 @@ class _Camera(ScriptedHandArm):
         return self.frames.pop(0)
 
 
-def _coincide(frames: list[Frame]) -> tuple[bool, str]:
+def _coincide(frames: list[Frame], in_plane: bool = True) -> tuple[bool, str]:
     context = RunContext(robot=_Camera(frames), sheet=SheetSpec.square())
-    node = Coincide("coincide", CoincideParams(points=("C", "A"), within_mm=3))
+    params = CoincideParams(points=("C", "A"), within_mm=3, in_plane=in_plane)
+    node = Coincide("coincide", params)
     node.setup(context=context)
     for _ in frames[:-1]:
         look(context)  # earlier looks: A seen before the flap covered it
@@ -101,3 +102,12 @@ def test_coincide_finds_the_lying_marker_under_a_finger_by_what_shows_of_it():
     covered.rgb[50:54, 72:80] = 150  # a grey fingertip over half of C's marker: C is stale too
     holds, message = _coincide([_a_alone(), covered])
     assert not holds and "5.00 mm" in message and "uncovered part of A's marker" in message
+
+
+def test_coincide_out_of_the_plane_sees_a_corner_standing_up_over_its_target():
+    standing, _ = _frame((0, 0))
+    standing.depth[50:58, 70:78] = 0.48  # C's marker right over A's, 20 mm up
+    holds, message = _coincide([_a_alone(), standing], in_plane=False)
+    assert not holds and "20.00 mm" in message and "+20.0 mm in height" in message
+    holds, message = _coincide([_a_alone(), standing])
+    assert holds and "0.00 mm" in message

@@ -17,7 +17,10 @@ from paperhand.sheet import MARKER_SIDE_MM
 class CoincideParams(Params):
     points: tuple[PointName, PointName] = Field(description="the two points, e.g. [C, A]")
     within_mm: float = Field(5.0, gt=0, description="largest accepted distance")
-    in_plane: bool = Field(True, description="compare in the table plane, ignoring height")
+    in_plane: bool = Field(
+        True, description="compare in the table plane, ignoring height (false: a corner "
+        "standing up over the other one counts by its height too)"
+    )
     camera: str = Field(CAMERA, description="the camera that measures the markers")
 
 
@@ -43,6 +46,10 @@ class Coincide(Condition[CoincideParams]):
     A marker lying on the one it should cover hides it: comparing its centroid with the hidden
     one's last sighting would trust a stale position and a centroid that any finger over the
     lying marker shifts.
+
+    With ``in_plane: false`` every row counts height too; for a lying marker, its depth over
+    the hidden one's last sighting. A fold whose corner springs up off its target is then
+    not done, however well the two line up seen from above.
     """
 
     def evaluate(self) -> tuple[bool, str]:
@@ -61,10 +68,12 @@ class Coincide(Condition[CoincideParams]):
         lying = self._lying_on_hidden(seen, corners)
         if lying is not None and corners.frame is not None:
             hidden, on_top, where = lying
-            offset = cover_offset(corners.frame, self.context.sheet.markers[hidden], where,
+            offset = cover_offset(corners.frame, self.context.sheet.markers[hidden], where[:2],
                                   MARKER_SIDE_MM / 1000.0)
-            distance_mm = offset.width_m * 1000.0
-            note = f" (uncovered part of {hidden}'s marker under {on_top}'s)"
+            height_m = 0.0 if self.params.in_plane else float(where[2] - seen[hidden].position[2])
+            distance_mm = float(np.hypot(offset.width_m, height_m) * 1000.0)
+            note = f" (uncovered part of {hidden}'s marker under {on_top}'s"
+            note += ")" if self.params.in_plane else f", {height_m * 1000:+.1f} mm in height)"
         self.context.signal(f"distance_{first}{second}_mm", distance_mm)
         message = f"{first}–{second} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
         return distance_mm <= self.params.within_mm, message
@@ -73,7 +82,7 @@ class Coincide(Condition[CoincideParams]):
         self, seen: dict[str, CornerEstimate], corners: CornerTracker
     ) -> tuple[str, str, np.ndarray] | None:
         """The hidden point, the point whose marker lies on it (the one showing more of its
-        marker) and where that marker shows now, when the hidden one was last seen within a
+        marker) and where that marker shows now (3D), when the hidden one was last seen within a
         marker side of it. Partly covered by a finger, the lying marker still says where to
         look beside it."""
         hidden, lying = sorted(self.params.points, key=corners.shown_fraction)
@@ -88,4 +97,4 @@ class Coincide(Condition[CoincideParams]):
             return None
         if np.linalg.norm(seen[hidden].position[:2] - where[:2]) * 1000.0 > MARKER_SIDE_MM:
             return None
-        return hidden, lying, where[:2]
+        return hidden, lying, where

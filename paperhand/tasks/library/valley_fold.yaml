@@ -18,5 +18,5 @@ steps:
   - do: valley_fold
     with: {bring: C, onto: A}
 success:
-  - {coincide: [C, A], within_mm: 5}
+  - {coincide: [C, A], within_mm: 5, in_plane: false}   # C lies on A, not over it
 timeout_s: "${timeout_s}"

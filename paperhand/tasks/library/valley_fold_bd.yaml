@@ -16,5 +16,5 @@ steps:
   - do: valley_fold
     with: {bring: B, onto: D}
 success:
-  - {coincide: [B, D], within_mm: 5}
+  - {coincide: [B, D], within_mm: 5, in_plane: false}   # B lies on D, not over it
 timeout_s: "${timeout_s}"
