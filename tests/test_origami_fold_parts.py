@@ -110,3 +110,40 @@ def test_sweeps_cover_the_crease_end_to_end_middle_first():
     assert np.isclose(min(positions), -ends) and np.isclose(max(positions), ends)
     gaps = np.diff(sorted(positions))
     assert gaps.max() <= 0.015 + 1e-9 and np.allclose(gaps, gaps[0])
+
+
+def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_still():
+    geometry = _diagonal_fold()
+    node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
+    p = node.params
+    hover = np.r_[0.0, 0.0, 0.005]
+    pin = node._on_fold(geometry, p.pin_mm) + hover
+    side = np.r_[geometry.along * p.pin_spread_mm / 2000.0, 0.0]
+    goals = {"g1": pin + side, "g2": pin - side}
+    world = build(OrigamiParams(), SheetSpec.square(), seed=1)
+    robot = world.robot
+
+    def reach(goals: dict[str, np.ndarray], seconds: float) -> None:
+        starts = {t: robot.fingertip_pose(t).position.copy() for t in goals}
+        steps = int(seconds / robot.decision_period_s)
+        for i in range(steps + 50):
+            s = min(i / steps, 1.0)
+            for tip, goal in goals.items():
+                robot.set_fingertip_target(tip, starts[tip] + (goal - starts[tip]) * s)
+            robot.advance()
+
+    try:
+        yaw = float(np.arctan2(geometry.toward[0], -geometry.toward[1]))  # as initial_positioning
+        robot.set_joint_targets("right_wrist", np.array([yaw, 0.0, 0.0]))
+        reach({t: g + np.r_[0.0, 0.0, 0.06] for t, g in goals.items()}, 2.0)
+        reach(goals, 1.0)
+        pinned = {t: robot.fingertip_pose(t).position.copy() for t in goals}
+        robot.hold_wrist("g3", True)
+        corner = node._on_fold(geometry, 10.0) + hover
+        reach({"g3": corner + np.r_[0.0, 0.0, 0.03]}, 1.5)
+        reach({"g3": corner}, 1.0)
+        assert np.linalg.norm(robot.fingertip_pose("g3").position - corner) < 0.003
+        for tip, before in pinned.items():
+            assert np.linalg.norm(robot.fingertip_pose(tip).position - before) < 0.001
+    finally:
+        world.close()

@@ -30,6 +30,8 @@ MARKER_INSET_M = MARKER_SIDE_MM / 2000.0
 PINCH, HOLD, PRESS = "m2", "g1", "m1"
 SECOND_HOLD = "g2"
 """With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
+CORNER_HOLD = "g3"
+"""The holding hand's third finger, which ``apply_fold`` uses to pin the flap's corner."""
 
 
 class FoldParams(Params):

@@ -10,6 +10,7 @@ from pydantic import Field
 
 from paperhand.behaviours.origami_vision import CAMERA
 from paperhand.behaviours.primitives._fold import (
+    CORNER_HOLD,
     DUAL_ARM,
     HOLD,
     PINCH,
@@ -42,6 +43,11 @@ class ApplyFoldParams(FoldParams):
                                "leave (else the pinch alone holds them)")
     holder_lift_mm: float = Field(
         4.0, ge=0, le=20, description="holders rise this much off the layer before sliding out"
+    )
+    corner_pin_mm: float = Field(
+        0.0, ge=0, le=40, description="the holding hand's third finger pins the flap this far "
+        "from `onto` while the nail sweeps (0: no corner pin, the corner beyond the pins is free; "
+        "10 keeps it down, but has not been shown to fold better, see docs/origami.md)"
     )
     anchor_gap_mm: float = Field(
         -20.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
@@ -76,9 +82,10 @@ class ApplyFold(ScriptedPrimitive):
     The layers are pinned before anything lets go, so the uncreased fold never springs open:
     with the pinching hand's arm held still, the nail holds both layers beyond the holders
     while they slide out from between the layers; two fingers of the holding hand pin the
-    layers from above; the pinch opens and leaves. Then the nail sweeps the loop into the
-    crease, middle first and outward (:meth:`_sweep`), strokes the fold where the camera sees
-    it, and everything lifts. The pins and the nail are on different arms, so no sweep or
+    layers from above; the pinch opens and leaves; the nail lifts (and, with ``corner_pin_mm``,
+    the holding hand's third finger pins the flap by its corner: :meth:`_corner_pin`). Then the nail sweeps the loop
+    into the crease, middle first and outward (:meth:`_sweep`), strokes the fold where the
+    camera sees it, and everything lifts. The pins and the nail are on different arms, so no sweep or
     stroke drags a pin.
     """
 
@@ -99,6 +106,8 @@ class ApplyFold(ScriptedPrimitive):
         if anchored:
             yield from self._lift(PRESS)
             self.robot.hold_wrist(PINCH, False)
+        if p.corner_pin_mm:
+            yield from self._corner_pin(geometry)
         force = 0.0
         sweeps = self._sweep_positions(geometry)
         for number, along in enumerate(sweeps, start=1):
@@ -106,7 +115,7 @@ class ApplyFold(ScriptedPrimitive):
             force = max(force, (yield from self._sweep(geometry, along)))
         yield from self._strokes(geometry)
         yield from self._lift(PRESS, release=True)
-        for tip in (HOLD, SECOND_HOLD):
+        for tip in (CORNER_HOLD, HOLD, SECOND_HOLD) if p.corner_pin_mm else (HOLD, SECOND_HOLD):
             yield from self._lift(tip, release=True)
         self.feedback_message = f"crease pressed at {force:.2f} N"
 
@@ -157,6 +166,17 @@ class ApplyFold(ScriptedPrimitive):
         side = geometry.along * self.params.pin_spread_mm / 2000.0
         spots = {HOLD: pin + np.r_[side, 0.0002], SECOND_HOLD: pin + np.r_[-side, 0.0002]}
         yield from self._press(spots, self.params.pin_force_n)
+
+    def _corner_pin(self, geometry: FoldGeometry) -> Iterator[None]:
+        """The third finger of the pinning hand comes down on the flap by its corner, the hand
+        held still so the two pins stay. Free beyond the pins, the corner stands up once the
+        nail leaves it, and a sweep pressing the loop by a pin flips it over the pins."""
+        clear = self._on_fold(geometry, self.params.pin_mm + 30.0) + up(FOLD_HEIGHT_MAX_M)
+        yield from self.move({PRESS: clear}, 80.0, settle_s=0.0)  # the nail out of its way
+        self.robot.hold_wrist(CORNER_HOLD, True)
+        spot = self._on_fold(geometry, self.params.corner_pin_mm)
+        yield from self._press({CORNER_HOLD: spot}, self.params.pin_force_n)
+        self.robot.hold_wrist(CORNER_HOLD, False)
 
     def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
