@@ -1,5 +1,6 @@
 """Pieces the fold primitives stand on: surface heights from depth, the way out from between
-two layers, and an arm that holds still while one of its fingers moves."""
+two layers, an arm that holds still while one of its fingers moves, and the pinning hand's
+reach to the flap's corner."""
 
 import numpy as np
 

@@ -82,11 +82,11 @@ class ApplyFold(ScriptedPrimitive):
     The layers are pinned before anything lets go, so the uncreased fold never springs open:
     with the pinching hand's arm held still, the nail holds both layers beyond the holders
     while they slide out from between the layers; two fingers of the holding hand pin the
-    layers from above; the pinch opens and leaves; the nail lifts (and, with ``corner_pin_mm``,
-    the holding hand's third finger pins the flap by its corner: :meth:`_corner_pin`). Then the nail sweeps the loop
-    into the crease, middle first and outward (:meth:`_sweep`), strokes the fold where the
-    camera sees it, and everything lifts. The pins and the nail are on different arms, so no sweep or
-    stroke drags a pin.
+    layers from above; the pinch opens and leaves; the nail lifts (with ``corner_pin_mm``, the
+    holding hand's third finger then pins the flap by its corner: :meth:`_corner_pin`). Then
+    the nail sweeps the loop into the crease, middle first and outward (:meth:`_sweep`),
+    strokes the fold where the camera sees it, and everything lifts. The pins and the nail are
+    on different arms, so no sweep or stroke drags a pin.
     """
 
     max_duration_s = 180.0
