@@ -4,7 +4,7 @@ reach to the flap's corner."""
 
 import numpy as np
 
-from paperhand.behaviours.primitives._fold import FoldGeometry
+from paperhand.behaviours.primitives._fold import CORNER_HOLD, HOLD, SECOND_HOLD, FoldGeometry
 from paperhand.behaviours.primitives.apply_fold import ApplyFold, ApplyFoldParams
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
@@ -120,7 +120,7 @@ def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_sti
     hover = np.r_[0.0, 0.0, 0.005]
     pin = node._on_fold(geometry, p.pin_mm) + hover
     side = np.r_[geometry.along * p.pin_spread_mm / 2000.0, 0.0]
-    goals = {"g1": pin + side, "g2": pin - side}
+    goals = {HOLD: pin + side, SECOND_HOLD: pin - side}
     world = build(OrigamiParams(), SheetSpec.square(), seed=1)
     robot = world.robot
 
@@ -134,16 +134,15 @@ def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_sti
             robot.advance()
 
     try:
-        yaw = float(np.arctan2(geometry.toward[0], -geometry.toward[1]))  # as initial_positioning
-        robot.set_joint_targets("right_wrist", np.array([yaw, 0.0, 0.0]))
+        robot.set_joint_targets("right_wrist", np.array([geometry.wrist_yaw, 0.0, 0.0]))
         reach({t: g + np.r_[0.0, 0.0, 0.06] for t, g in goals.items()}, 2.0)
         reach(goals, 1.0)
         pinned = {t: robot.fingertip_pose(t).position.copy() for t in goals}
-        robot.hold_wrist("g3", True)
+        robot.hold_wrist(CORNER_HOLD, True)
         corner = node._on_fold(geometry, 10.0) + hover
-        reach({"g3": corner + np.r_[0.0, 0.0, 0.03]}, 1.5)
-        reach({"g3": corner}, 1.0)
-        assert np.linalg.norm(robot.fingertip_pose("g3").position - corner) < 0.003
+        reach({CORNER_HOLD: corner + np.r_[0.0, 0.0, 0.03]}, 1.5)
+        reach({CORNER_HOLD: corner}, 1.0)
+        assert np.linalg.norm(robot.fingertip_pose(CORNER_HOLD).position - corner) < 0.003
         for tip, before in pinned.items():
             assert np.linalg.norm(robot.fingertip_pose(tip).position - before) < 0.001
     finally:

@@ -80,6 +80,11 @@ class FoldGeometry:
     outline: np.ndarray
     """The sheet's corners (k×2, m) in order around it, as first measured."""
 
+    @property
+    def wrist_yaw(self) -> float:
+        """Wrist yaw (rad) that squares both hands to the fold, as they take hold of it."""
+        return float(np.arctan2(self.toward[0], -self.toward[1]))
+
     def onto_corner_at(self, marker: np.ndarray) -> np.ndarray:
         """The `onto` corner from a (re)measured `onto` marker, offset as first measured."""
         return marker + np.r_[self.onto_corner[:2] - self.onto_marker[:2], 0.0]

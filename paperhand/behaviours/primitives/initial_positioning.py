@@ -64,9 +64,9 @@ class InitialPositioning(ScriptedPrimitive):
         targets = {PINCH: geometry.point(catch, 0.0, hover), **holders}
         self.context.memory["catch"] = targets[PINCH]
         self.context.memory["hold"] = holders
-        yaw = float(np.arctan2(geometry.toward[0], -geometry.toward[1]))
-        self.robot.set_joint_targets("left_wrist", np.array([yaw, 0.0, 0.0]))
-        self.robot.set_joint_targets("right_wrist", np.array([yaw, 0.0, 0.0]))
+        wrist = np.array([geometry.wrist_yaw, 0.0, 0.0])
+        self.robot.set_joint_targets("left_wrist", wrist)
+        self.robot.set_joint_targets("right_wrist", wrist)
         above = {t: v + up(0.06) for t, v in targets.items()}
         yield from self.move(above, 100.0)
         yield from self.move(targets, p.speed_mm_s, settle_s=0.2)
