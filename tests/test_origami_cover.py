@@ -50,6 +50,25 @@ def test_a_covered_marker_shows_nothing():
     assert found.width_m == 0.0 and found.direction is None
 
 
+def _showing_through(frame: Frame, offset_px: tuple[int, int]) -> Frame:
+    """Orange drawn inside the yellow square of ``_frame(offset_px)``, as where the two layers
+    press into each other the renderer shows the lower one through the upper one."""
+    top, left = 50 + offset_px[1], 70 + offset_px[0]
+    for k in range(3):  # the square is 8 px a side
+        frame.rgb[top + 2 + k, left + 2 : left + 3 + 2 * k] = np.array(RGB["orange"]) * 255
+    return frame
+
+
+@pytest.mark.parametrize("offset_px", [(0, 0), (2, 0), (0, -3)])
+def test_the_target_showing_through_the_lying_marker_is_not_uncovered(offset_px):
+    frame, lying = _frame(offset_px)
+    expected = np.linalg.norm(offset_px) * M_PER_PX
+    frame = _showing_through(frame, offset_px)
+    found = cover_offset(frame, "orange", lying, SIDE_M, lying_colour="yellow")
+    assert found.width_m == pytest.approx(expected, abs=0.2 * M_PER_PX)
+    assert cover_offset(frame, "orange", lying, SIDE_M).width_m > expected + M_PER_PX
+
+
 def test_marker_colour_elsewhere_in_the_image_is_not_counted():
     frame, lying = _frame((0, 0))
     frame.rgb[5:15, 5:15] = np.array(RGB["orange"]) * 255  # 19 cm away

@@ -5,6 +5,11 @@ marker completely. Any offset uncovers a sliver of the target's colour beside th
 side the flap must still move to; its area over the marker's side is the offset's size. This
 is a cleaner signal than comparing two centroids, since a finger over part of the moving
 marker shifts its centroid, and the hidden target's centroid can only be its last sighting.
+
+The target's colour inside the lying marker's outline is not uncovered: the offset uncovers
+only what lies beside it. In simulation it shows there where the two layers press into each
+other a fraction of a millimetre and the renderer draws the lower one through the upper one
+(measured: 88 mm² of a hidden marker inside the one lying on it, 0.2 mm off by ground truth).
 """
 
 from __future__ import annotations
@@ -29,23 +34,48 @@ class Sliver:
     centroid: np.ndarray
 
 
-def uncovered(frame: Frame, colour: str, near_xy: np.ndarray, radius_m: float) -> Sliver | None:
-    """The pixels of ``colour`` whose 3D points lie within ``radius_m`` of ``near_xy`` in the
-    table plane; None when there are none. Needs a depth image."""
+def _near(frame: Frame, colour: str, near_xy: np.ndarray, radius_m: float) -> tuple[
+    np.ndarray, np.ndarray, np.ndarray, np.ndarray
+]:
+    """Rows, columns, depths and 3D points of the pixels of ``colour`` whose 3D points lie
+    within ``radius_m`` of ``near_xy`` in the table plane."""
     if frame.depth is None:
         raise ValueError(f"camera {frame.camera!r} gives no depth image")
     mask = colour_mask(cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2HSV), PALETTE[colour])
     rows, cols = np.nonzero(mask)
-    if rows.size == 0:
+    depth = frame.depth[rows, cols].astype(float)
+    points = deproject(cols, rows, depth, frame.intrinsics).reshape(-1, 3)
+    near = np.linalg.norm(points[:, :2] - np.asarray(near_xy)[:2], axis=1) <= radius_m
+    return rows[near], cols[near], depth[near], points[near]
+
+
+def outline(frame: Frame, colour: str, near_xy: np.ndarray, radius_m: float) -> np.ndarray:
+    """A mask of the image inside the convex outline of ``colour``'s pixels near ``near_xy``
+    (all False where none show)."""
+    rows, cols, _, _ = _near(frame, colour, near_xy, radius_m)
+    inside = np.zeros(frame.rgb.shape[:2], np.uint8)
+    if rows.size:
+        hull = cv2.convexHull(np.stack([cols, rows], axis=1).astype(np.int32))
+        cv2.fillConvexPoly(inside, hull, 1)
+    return inside.astype(bool)
+
+
+def uncovered(
+    frame: Frame, colour: str, near_xy: np.ndarray, radius_m: float,
+    excluded: np.ndarray | None = None,
+) -> Sliver | None:
+    """The pixels of ``colour`` whose 3D points lie within ``radius_m`` of ``near_xy`` in the
+    table plane, less those in the ``excluded`` mask; None when there are none. Needs a depth
+    image."""
+    rows, cols, depth, points = _near(frame, colour, near_xy, radius_m)
+    if excluded is not None:
+        keep = ~excluded[rows, cols]
+        depth, points = depth[keep], points[keep]
+    if depth.size == 0:
         return None
     intr = frame.intrinsics
-    depth = frame.depth[rows, cols].astype(float)
-    points = deproject(cols, rows, depth, intr)
-    near = np.linalg.norm(points[:, :2] - np.asarray(near_xy)[:2], axis=1) <= radius_m
-    if not near.any():
-        return None
-    area = float(np.sum((depth[near] / intr.fx) * (depth[near] / intr.fy)))
-    return Sliver(int(near.sum()), area, points[near].mean(axis=0))
+    area = float(np.sum((depth / intr.fx) * (depth / intr.fy)))
+    return Sliver(int(depth.size), area, points.mean(axis=0))
 
 
 @dataclass(frozen=True)
@@ -61,9 +91,15 @@ class CoverOffset:
 
 
 def cover_offset(
-    frame: Frame, hidden_colour: str, lying_xy: np.ndarray, side_m: float
+    frame: Frame, hidden_colour: str, lying_xy: np.ndarray, side_m: float,
+    lying_colour: str | None = None,
 ) -> CoverOffset:
-    sliver = uncovered(frame, hidden_colour, lying_xy, 1.5 * side_m)
+    """The offset of the marker of ``lying_colour`` lying at ``lying_xy`` from the hidden one
+    under it, from what shows of the hidden one beside the lying marker's outline (anywhere
+    near, when the lying colour is not given)."""
+    radius_m = 1.5 * side_m
+    lying = None if lying_colour is None else outline(frame, lying_colour, lying_xy, radius_m)
+    sliver = uncovered(frame, hidden_colour, lying_xy, radius_m, excluded=lying)
     if sliver is None:
         return CoverOffset(0.0, None, 0)
     towards = sliver.centroid[:2] - np.asarray(lying_xy)[:2]

@@ -68,8 +68,9 @@ class Coincide(Condition[CoincideParams]):
         lying = self._lying_on_hidden(seen, corners)
         if lying is not None and corners.frame is not None:
             hidden, on_top, where = lying
-            offset = cover_offset(corners.frame, self.context.sheet.markers[hidden], where[:2],
-                                  MARKER_SIDE_MM / 1000.0)
+            markers = self.context.sheet.markers
+            offset = cover_offset(corners.frame, markers[hidden], where[:2],
+                                  MARKER_SIDE_MM / 1000.0, lying_colour=markers[on_top])
             height_m = 0.0 if self.params.in_plane else float(where[2] - seen[hidden].position[2])
             distance_mm = float(np.hypot(offset.width_m, height_m) * 1000.0)
             note = f" (uncovered part of {hidden}'s marker under {on_top}'s"

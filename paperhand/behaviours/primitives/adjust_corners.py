@@ -113,7 +113,8 @@ class AdjustCorners(ScriptedPrimitive):
             lying = corners.showing.get(p.bring)
             if lying is None or lying.position is None or corners.frame is None:
                 return f"; {p.bring}'s marker hidden, no final alignment"
-            offset = cover_offset(corners.frame, colour, lying.position[:2], side)
+            offset = cover_offset(corners.frame, colour, lying.position[:2], side,
+                                  lying_colour=self.context.sheet.markers[p.bring])
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
             if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
                 return f"; {p.onto}'s marker covered after {look_number} more"
