@@ -1,13 +1,15 @@
 """Pieces the fold primitives stand on: surface heights from depth, the way out from between
-two layers, an arm that holds still while one of its fingers moves, and the pinning hand's
-reach to the flap's corner."""
+two layers, an arm that holds still while one of its fingers moves, the pins seated again one
+at a time, and the pinning hand's reach to the flap's corner."""
 
 import numpy as np
+from doubles import ScriptedHandArm
 
+from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.primitives._fold import CORNER_HOLD, HOLD, SECOND_HOLD, FoldGeometry
 from paperhand.behaviours.primitives.apply_fold import ApplyFold, ApplyFoldParams
 from paperhand.perception.surface import heights_above
-from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
+from paperhand.robots.interface import CameraIntrinsics, Frame, ImpedanceSetpoint, Pose
 from paperhand.sheet import SheetSpec
 from paperhand.world.origami import OrigamiParams, build
 
@@ -147,3 +149,42 @@ def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_sti
             assert np.linalg.norm(robot.fingertip_pose(tip).position - before) < 0.001
     finally:
         world.close()
+
+
+class _Fingertips(ScriptedHandArm):
+    """Fingertips that are where they were last sent; records each command and setpoint."""
+
+    def __init__(self, at: dict[str, np.ndarray]) -> None:
+        super().__init__()
+        self.at = {t: p.copy() for t, p in at.items()}
+        self.commands: list[tuple[str, np.ndarray]] = []
+        self.pressing: dict[str, ImpedanceSetpoint | None] = dict.fromkeys(at)
+
+    def fingertip_pose(self, fingertip: str) -> Pose:
+        return Pose(self.at[fingertip].copy())
+
+    def set_fingertip_target(self, fingertip: str, position: np.ndarray) -> None:
+        self.at[fingertip] = np.asarray(position, float).copy()
+        self.commands.append((fingertip, self.at[fingertip]))
+
+    def set_impedance(self, fingertip: str, setpoint: ImpedanceSetpoint | None) -> None:
+        self.pressing[fingertip] = setpoint
+
+
+def test_each_pin_in_turn_leaves_off_the_sheet_and_presses_its_spot_again():
+    geometry = _diagonal_fold()
+    node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
+    pin = node._on_fold(geometry, node.params.pin_mm)
+    spots = node._pin_spots(geometry, pin)
+    robot = _Fingertips(spots)
+    node.setup(context=RunContext(robot=robot, sheet=SheetSpec.square()))
+    for _ in node._reseat_pins(geometry, pin):
+        robot.advance()
+    order = [tip for tip, _ in robot.commands]
+    assert order.index(HOLD) > len(order) - 1 - order[::-1].index(SECOND_HOLD)  # one at a time
+    for tip in (SECOND_HOLD, HOLD):
+        path = np.array([p for t, p in robot.commands if t == tip])
+        assert np.abs(path[:, :2]).max() > 0.075  # off the sheet, past its nearest edge
+        assert np.linalg.norm(path[-1] - spots[tip]) < 1e-9
+        assert robot.pressing[tip] is not None
+        assert robot.pressing[tip].target_force_n == node.params.pin_force_n

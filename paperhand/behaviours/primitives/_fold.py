@@ -193,20 +193,25 @@ class ScriptedPrimitive(Primitive):
         yield from self.wait(settle_s)
 
     def holders_leave(self, geometry: FoldGeometry, lift_m: float) -> Iterator[None]:
-        """The holding fingers rise ``lift_m`` off the layer under them, each slides out from
-        between the layers by its own way out (:meth:`FoldGeometry.way_out`) and they go up;
-        the fold has no holder under it afterwards."""
+        """The holding fingers leave from between the layers (:meth:`slide_out`); the fold
+        has no holder under it afterwards."""
         holders = list(self.context.memory.get("hold", {}))
         if not holders:
             return
-        here = {t: self.robot.fingertip_pose(t).position.copy() for t in holders}
-        for tip in holders:
+        yield from self.slide_out(geometry, holders, lift_m)
+        self.context.memory["hold"] = {}
+
+    def slide_out(self, geometry: FoldGeometry, tips: list[str], lift_m: float) -> Iterator[None]:
+        """The fingertips rise ``lift_m`` off the layer under them, each slides out across the
+        sheet edge nearest it (:meth:`FoldGeometry.way_out`), from between the layers if it is
+        there, and they go up."""
+        here = {t: self.robot.fingertip_pose(t).position.copy() for t in tips}
+        for tip in tips:
             self.robot.set_impedance(tip, None)
         out = {t: h + geometry.way_out(h) for t, h in here.items()}
         yield from self.move({t: h + up(lift_m) for t, h in here.items()}, 10.0, settle_s=0.0)
         yield from self.move({t: o + up(lift_m) for t, o in out.items()}, 20.0, 0.0)
         yield from self.move({t: o + up(0.04) for t, o in out.items()}, 40.0, 0.0)
-        self.context.memory["hold"] = {}
 
     def wait(self, seconds: float) -> Iterator[None]:
         t0 = self.now

@@ -49,6 +49,8 @@ class ApplyFoldParams(FoldParams):
         "from `onto` while the nail sweeps (0: no corner pin, the corner beyond the pins is free; "
         "10 keeps it down, but has not been shown to fold better, see docs/origami.md)"
     )
+    reseat_pins: bool = Field(True, description="after the first sweep, each pin in turn "
+                              "leaves as a holder does and comes down on the flap again")
     anchor_gap_mm: float = Field(
         -20.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
         "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
@@ -84,8 +86,9 @@ class ApplyFold(ScriptedPrimitive):
     while they slide out from between the layers; two fingers of the holding hand pin the
     layers from above; the pinch opens and leaves; the nail lifts (with ``corner_pin_mm``, the
     holding hand's third finger then pins the flap by its corner: :meth:`_corner_pin`). Then
-    the nail sweeps the loop into the crease, middle first and outward (:meth:`_sweep`),
-    strokes the fold where the camera sees it, and everything lifts. The pins and the nail are
+    the nail sweeps the loop into the crease, middle first and outward (:meth:`_sweep`; after
+    the first sweep the pins are seated again, :meth:`_reseat_pins`), strokes the fold where
+    the camera sees it, and everything lifts. The pins and the nail are
     on different arms, so no sweep or stroke drags a pin.
     """
 
@@ -113,6 +116,8 @@ class ApplyFold(ScriptedPrimitive):
         for number, along in enumerate(sweeps, start=1):
             self.feedback_message = f"sweeping the loop into the crease, {number}/{len(sweeps)}"
             force = max(force, (yield from self._sweep(geometry, along)))
+            if number == 1 and p.reseat_pins:
+                yield from self._reseat_pins(geometry, pin)
         yield from self._strokes(geometry)
         yield from self._lift(PRESS, release=True)
         for tip in (CORNER_HOLD, HOLD, SECOND_HOLD) if p.corner_pin_mm else (HOLD, SECOND_HOLD):
@@ -160,12 +165,24 @@ class ApplyFold(ScriptedPrimitive):
         if release:
             self.release(tip)
 
+    def _pin_spots(self, geometry: FoldGeometry, pin: np.ndarray) -> dict[str, np.ndarray]:
+        side = geometry.along * self.params.pin_spread_mm / 2000.0
+        return {HOLD: pin + np.r_[side, 0.0002], SECOND_HOLD: pin + np.r_[-side, 0.0002]}
+
     def _pins_on_top(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
         """Two fingers of the holding hand pin the layers from above (one point would let the
         flap turn about it)."""
-        side = geometry.along * self.params.pin_spread_mm / 2000.0
-        spots = {HOLD: pin + np.r_[side, 0.0002], SECOND_HOLD: pin + np.r_[-side, 0.0002]}
-        yield from self._press(spots, self.params.pin_force_n)
+        yield from self._press(self._pin_spots(geometry, pin), self.params.pin_force_n)
+
+    def _reseat_pins(self, geometry: FoldGeometry, pin: np.ndarray) -> Iterator[None]:
+        """Each pin in turn leaves the way a holder does and comes down on its spot again, the
+        other one holding. Where the loop rises steeply by a pin as it comes down, the flap
+        slides off the fingertip, which then presses the lower layer under the flap and pins
+        nothing (seeds 2 and 3: the flap draped 13 mm up over g2, the corner free to flip
+        over); once the first sweep has laid the loop low, the pin lands on the flap."""
+        for tip, spot in sorted(self._pin_spots(geometry, pin).items(), reverse=True):
+            yield from self.slide_out(geometry, [tip], self.params.holder_lift_mm / 1000.0)
+            yield from self._press({tip: spot}, self.params.pin_force_n)
 
     def _corner_pin(self, geometry: FoldGeometry) -> Iterator[None]:
         """The third finger of the pinning hand comes down on the flap by its corner, the hand
