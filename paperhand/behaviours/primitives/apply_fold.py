@@ -51,6 +51,10 @@ class ApplyFoldParams(FoldParams):
     )
     reseat_pins: bool = Field(True, description="after the first sweep, each pin in turn "
                               "leaves as a holder does and comes down on the flap again")
+    corner_sweep_mm: float = Field(
+        6.0, ge=0, le=30, description="before letting go, the nail sweeps the flap from beside "
+        "the pins out to this far from `onto`, laying the corner on its target (0: no sweep)"
+    )
     anchor_gap_mm: float = Field(
         -20.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
         "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
@@ -88,7 +92,8 @@ class ApplyFold(ScriptedPrimitive):
     holding hand's third finger then pins the flap by its corner: :meth:`_corner_pin`). Then
     the nail sweeps the loop into the crease, middle first and outward (:meth:`_sweep`; after
     the first sweep the pins are seated again, :meth:`_reseat_pins`), strokes the fold where
-    the camera sees it, and everything lifts. The pins and the nail are
+    the camera sees it, lays the flap's corner down (:meth:`_corner_sweep`) and lets go,
+    the pins before the nail (:meth:`_let_go`). The pins and the nail are
     on different arms, so no sweep or stroke drags a pin.
     """
 
@@ -119,9 +124,11 @@ class ApplyFold(ScriptedPrimitive):
             if number == 1 and p.reseat_pins:
                 yield from self._reseat_pins(geometry, pin)
         yield from self._strokes(geometry)
-        yield from self._lift(PRESS, release=True)
-        for tip in (CORNER_HOLD, HOLD, SECOND_HOLD) if p.corner_pin_mm else (HOLD, SECOND_HOLD):
-            yield from self._lift(tip, release=True)
+        yield from self._lift(PRESS)
+        if p.corner_sweep_mm:
+            self.feedback_message = "laying the corner on its target"
+            yield from self._corner_sweep(geometry)
+        yield from self._let_go()
         self.feedback_message = f"crease pressed at {force:.2f} N"
 
     def _on_fold(self, geometry: FoldGeometry, from_onto_mm: float) -> np.ndarray:
@@ -194,6 +201,39 @@ class ApplyFold(ScriptedPrimitive):
         spot = self._on_fold(geometry, self.params.corner_pin_mm)
         yield from self._press({CORNER_HOLD: spot}, self.params.pin_force_n)
         self.robot.hold_wrist(CORNER_HOLD, False)
+
+    def _corner_sweep(self, geometry: FoldGeometry) -> Iterator[None]:
+        """The nail comes down on the flap 8 mm beyond the pins and slides out to
+        ``corner_sweep_mm`` from `onto` under impedance. Where the flap beyond the pins has
+        curled or turned up over them, this lays it back on the lower layer, its corner on
+        the target (seed 2: C 19 mm up, 5.3 mm from A; after the sweep 1.4 mm up, 0.07 mm)."""
+        p = self.params
+        start = self._on_fold(geometry, p.pin_mm - 8.0)
+        end = self._on_fold(geometry, p.corner_sweep_mm)
+        here = self.robot.fingertip_pose(PRESS).position
+        high = max(float(here[2]), geometry.table_z + FOLD_HEIGHT_MAX_M)
+        yield from self.move({PRESS: here * [1, 1, 0] + up(high)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start * [1, 1, 0] + up(high)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start + up(0.005)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
+        self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
+        yield from self.wait(0.2)
+        yield from self.move({PRESS: end}, p.speed_mm_s, settle_s=0.0)
+        yield from self.wait(p.hold_at_nose_s)
+
+    def _let_go(self) -> Iterator[None]:
+        """The pins lift together, one move of their hand, while the nail still holds; then
+        the nail. Lifted one at a time, those still down let the flap turn about them (seed 3 with
+        the corner pin: C rose 8.6 mm as g3 left, before g1 and g2 did)."""
+        pins = [HOLD, SECOND_HOLD] + ([CORNER_HOLD] if self.params.corner_pin_mm else [])
+        for tip in pins:
+            self.robot.set_impedance(tip, None)
+        here = {t: self.robot.fingertip_pose(t).position for t in pins}
+        yield from self.move({t: h + up(0.04) for t, h in here.items()}, 40.0, settle_s=0.1)
+        for tip in pins:
+            self.release(tip)
+        yield from self.wait(0.5)
+        yield from self._lift(PRESS, release=True)
 
     def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
