@@ -1,13 +1,20 @@
 """Pieces the fold primitives stand on: surface heights from depth, the way out from between
 two layers, an arm that holds still while one of its fingers moves, the pins seated again one
-at a time, and the pinning hand's reach to the flap's corner."""
+at a time, the corner laid down before the pins leave together, and the pinning hand's reach to
+the flap's corner."""
 
 import numpy as np
 from doubles import ScriptedHandArm
 
 from paperhand.behaviours.context import RunContext
-from paperhand.behaviours.primitives._fold import CORNER_HOLD, HOLD, SECOND_HOLD, FoldGeometry
-from paperhand.behaviours.primitives.apply_fold import ApplyFold, ApplyFoldParams
+from paperhand.behaviours.primitives._fold import (
+    CORNER_HOLD,
+    HOLD,
+    PRESS,
+    SECOND_HOLD,
+    FoldGeometry,
+)
+from paperhand.behaviours.primitives.apply_fold import CONTACT_HEIGHT_M, ApplyFold, ApplyFoldParams
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import CameraIntrinsics, Frame, ImpedanceSetpoint, Pose
 from paperhand.sheet import SheetSpec
@@ -170,14 +177,23 @@ class _Fingertips(ScriptedHandArm):
     def set_impedance(self, fingertip: str, setpoint: ImpedanceSetpoint | None) -> None:
         self.pressing[fingertip] = setpoint
 
+    def release_fingertip(self, fingertip: str) -> None:
+        self.commands.append((fingertip, np.full(3, np.nan)))
 
-def test_each_pin_in_turn_leaves_off_the_sheet_and_presses_its_spot_again():
+
+def _pinned() -> tuple[ApplyFold, _Fingertips, FoldGeometry, np.ndarray]:
+    """apply_fold on the diagonal fold with both pins on their spots and the nail above."""
     geometry = _diagonal_fold()
     node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
     pin = node._on_fold(geometry, node.params.pin_mm)
-    spots = node._pin_spots(geometry, pin)
-    robot = _Fingertips(spots)
+    robot = _Fingertips({**node._pin_spots(geometry, pin), PRESS: np.array([0.0, 0.0, 0.05])})
     node.setup(context=RunContext(robot=robot, sheet=SheetSpec.square()))
+    return node, robot, geometry, pin
+
+
+def test_each_pin_in_turn_leaves_off_the_sheet_and_presses_its_spot_again():
+    node, robot, geometry, pin = _pinned()
+    spots = node._pin_spots(geometry, pin)
     for _ in node._reseat_pins(geometry, pin):
         robot.advance()
     order = [tip for tip, _ in robot.commands]
@@ -188,3 +204,24 @@ def test_each_pin_in_turn_leaves_off_the_sheet_and_presses_its_spot_again():
         assert np.linalg.norm(path[-1] - spots[tip]) < 1e-9
         assert robot.pressing[tip] is not None
         assert robot.pressing[tip].target_force_n == node.params.pin_force_n
+
+
+def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
+    node, robot, geometry, _ = _pinned()
+    for _ in node._corner_sweep(geometry):
+        robot.advance()
+    onto = geometry.onto_corner[:2]
+    on_paper = [p for t, p in robot.commands if t == PRESS and p[2] <= CONTACT_HEIGHT_M + 1e-9]
+    from_onto = [np.linalg.norm(p[:2] - onto) * 1000 for p in on_paper]
+    assert robot.pressing[PRESS] is not None  # slid under impedance
+    # from 8 mm beyond the pins out to corner_sweep_mm (0.1 mm: the fold's reach is rounded)
+    assert abs(from_onto[0] - (node.params.pin_mm - 8.0)) < 0.1
+    assert abs(from_onto[-1] - node.params.corner_sweep_mm) < 0.1
+    assert np.all(np.diff(from_onto) <= 1e-9)
+    robot.commands.clear()
+    for _ in node._let_go():
+        robot.advance()
+    released = [t for t, p in robot.commands if np.isnan(p).all()]
+    assert released == [HOLD, SECOND_HOLD, PRESS]
+    first_pin_move = [t for t, _ in robot.commands[:2]]
+    assert sorted(first_pin_move) == [HOLD, SECOND_HOLD]  # one move of both

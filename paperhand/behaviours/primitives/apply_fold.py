@@ -213,8 +213,16 @@ class ApplyFold(ScriptedPrimitive):
         here = self.robot.fingertip_pose(PRESS).position
         high = max(float(here[2]), geometry.table_z + FOLD_HEIGHT_MAX_M)
         yield from self.move({PRESS: here * [1, 1, 0] + up(high)}, 80.0, settle_s=0.0)
-        yield from self.move({PRESS: start * [1, 1, 0] + up(high)}, 80.0, settle_s=0.0)
-        yield from self.move({PRESS: start + up(0.005)}, 80.0, settle_s=0.0)
+        yield from self._slide(start, end, high, approach_m=0.005)
+
+    def _slide(
+        self, start: np.ndarray, end: np.ndarray, travel_z: float, approach_m: float
+    ) -> Iterator[None]:
+        """The nail goes over ``start`` at height ``travel_z``, comes down on it (slowly for
+        the last ``approach_m``), slides to ``end`` under impedance and presses there."""
+        p = self.params
+        yield from self.move({PRESS: start * [1, 1, 0] + up(travel_z)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start + up(approach_m)}, 80.0, settle_s=0.0)
         yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
         self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
         yield from self.wait(0.2)
@@ -258,20 +266,13 @@ class ApplyFold(ScriptedPrimitive):
         and lifts straight up. Pressed from above the loop only dents and stands up again;
         swept, its slack runs ahead of the nail into the nose, which bends sharp under it.
         Returns the force at the nose (0 where the camera sees no fold standing)."""
-        p = self.params
         found = self._inside_nose(geometry, along)
         if found is None:
             return 0.0
         end, travel = found
         flap_edge = -(geometry.reach_m - abs(along)) + 0.01
         start = geometry.point(max(flap_edge, self._beyond_pins(geometry)), along, CONTACT_HEIGHT_M)
-        yield from self.move({PRESS: start * [1, 1, 0] + up(travel)}, 80.0, settle_s=0.0)
-        yield from self.move({PRESS: start + up(0.01)}, 80.0, settle_s=0.0)
-        yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
-        self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
-        yield from self.wait(0.2)
-        yield from self.move({PRESS: end}, p.speed_mm_s, settle_s=0.0)
-        yield from self.wait(p.hold_at_nose_s)
+        yield from self._slide(start, end, travel, approach_m=0.01)
         force = float(self.robot.fingertip_force(PRESS)[2])
         self.robot.set_impedance(PRESS, None)
         here = self.robot.fingertip_pose(PRESS).position
