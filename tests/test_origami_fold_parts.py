@@ -219,9 +219,11 @@ def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
     assert abs(from_onto[-1] - node.params.corner_sweep_mm) < 0.1
     assert np.all(np.diff(from_onto) <= 1e-9)
     robot.commands.clear()
-    for _ in node._let_go():
+    for _ in node._let_go(geometry):
         robot.advance()
     released = [t for t, p in robot.commands if np.isnan(p).all()]
     assert released == [HOLD, SECOND_HOLD, PRESS]
     first_pin_move = [t for t, _ in robot.commands[:2]]
     assert sorted(first_pin_move) == [HOLD, SECOND_HOLD]  # one move of both
+    nail = [p for t, p in robot.commands if t == PRESS and not np.isnan(p).all()]
+    assert np.allclose(nail[-1][:2], geometry.mid)  # its hand off the corner markers

@@ -128,7 +128,7 @@ class ApplyFold(ScriptedPrimitive):
         if p.corner_sweep_mm:
             self.feedback_message = "laying the corner on its target"
             yield from self._corner_sweep(geometry)
-        yield from self._let_go()
+        yield from self._let_go(geometry)
         self.feedback_message = f"crease pressed at {force:.2f} N"
 
     def _on_fold(self, geometry: FoldGeometry, from_onto_mm: float) -> np.ndarray:
@@ -229,10 +229,12 @@ class ApplyFold(ScriptedPrimitive):
         yield from self.move({PRESS: end}, p.speed_mm_s, settle_s=0.0)
         yield from self.wait(p.hold_at_nose_s)
 
-    def _let_go(self) -> Iterator[None]:
+    def _let_go(self, geometry: FoldGeometry) -> Iterator[None]:
         """The pins lift together, one move of their hand, while the nail still holds; then
-        the nail. Lifted one at a time, those still down let the flap turn about them (seed 3 with
-        the corner pin: C rose 8.6 mm as g3 left, before g1 and g2 did)."""
+        the nail, which leaves over the crease's middle so that its hand does not hide the
+        corner markers from the final look. Lifted one at a time, those still down let the flap
+        turn about them (seed 3 with the corner pin: C rose 8.6 mm as g3 left, before g1 and g2
+        did)."""
         pins = [HOLD, SECOND_HOLD] + ([CORNER_HOLD] if self.params.corner_pin_mm else [])
         for tip in pins:
             self.robot.set_impedance(tip, None)
@@ -241,7 +243,10 @@ class ApplyFold(ScriptedPrimitive):
         for tip in pins:
             self.release(tip)
         yield from self.wait(0.5)
-        yield from self._lift(PRESS, release=True)
+        yield from self._lift(PRESS)
+        away = geometry.point(0.0, 0.0, FOLD_HEIGHT_MAX_M + 0.02)
+        yield from self.move({PRESS: away}, 80.0, settle_s=0.1)
+        self.release(PRESS)
 
     def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
