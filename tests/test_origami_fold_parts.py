@@ -125,11 +125,8 @@ def test_sweeps_cover_the_crease_end_to_end_middle_first():
 def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_still():
     geometry = _diagonal_fold()
     node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
-    p = node.params
     hover = np.r_[0.0, 0.0, 0.005]
-    pin = node._on_fold(geometry, p.pin_mm) + hover
-    side = np.r_[geometry.along * p.pin_spread_mm / 2000.0, 0.0]
-    goals = {HOLD: pin + side, SECOND_HOLD: pin - side}
+    goals = node._pin_spots(geometry, node._on_fold(geometry, node.params.pin_mm) + hover)
     world = build(OrigamiParams(), SheetSpec.square(), seed=1)
     robot = world.robot
 

@@ -165,12 +165,15 @@ class ApplyFold(ScriptedPrimitive):
         return ImpedanceSetpoint(target_force_n=force_n, mass=p.mass_kg, damping=p.damping_ns_m,
                                  stiffness=p.stiffness_n_m)
 
-    def _lift(self, tip: str, release: bool = False) -> Iterator[None]:
-        self.robot.set_impedance(tip, None)
-        here = self.robot.fingertip_pose(tip).position
-        yield from self.move({tip: here + up(0.04)}, 40.0, settle_s=0.1)
+    def _lift(self, *tips: str, release: bool = False) -> Iterator[None]:
+        """The fingertips stop pressing and rise 40 mm together, in one move."""
+        for tip in tips:
+            self.robot.set_impedance(tip, None)
+        here = {t: self.robot.fingertip_pose(t).position for t in tips}
+        yield from self.move({t: h + up(0.04) for t, h in here.items()}, 40.0, settle_s=0.1)
         if release:
-            self.release(tip)
+            for tip in tips:
+                self.release(tip)
 
     def _pin_spots(self, geometry: FoldGeometry, pin: np.ndarray) -> dict[str, np.ndarray]:
         side = geometry.along * self.params.pin_spread_mm / 2000.0
@@ -236,12 +239,7 @@ class ApplyFold(ScriptedPrimitive):
         turn about them (seed 3 with the corner pin: C rose 8.6 mm as g3 left, before g1 and g2
         did)."""
         pins = [HOLD, SECOND_HOLD] + ([CORNER_HOLD] if self.params.corner_pin_mm else [])
-        for tip in pins:
-            self.robot.set_impedance(tip, None)
-        here = {t: self.robot.fingertip_pose(t).position for t in pins}
-        yield from self.move({t: h + up(0.04) for t, h in here.items()}, 40.0, settle_s=0.1)
-        for tip in pins:
-            self.release(tip)
+        yield from self._lift(*pins, release=True)
         yield from self.wait(0.5)
         yield from self._lift(PRESS)
         away = geometry.point(0.0, 0.0, FOLD_HEIGHT_MAX_M + 0.02)
