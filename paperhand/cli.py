@@ -51,18 +51,20 @@ Overrides = Annotated[
 
 @app.command()
 def validate(
-    files: Annotated[list[Path], typer.Argument(help="task or library files")],
+    files: Annotated[list[str], typer.Argument(help="task or library files, or shipped task names")],
 ) -> None:
     """Check task files; print every problem with file:line:col.
 
-    Example: paperhand validate my_fold.yaml paperhand:folds.yaml
+    Example: paperhand validate my_fold.yaml paperhand:folds.yaml squash-fold
     """
     from paperhand.tasks.library_check import validate_file
+    from paperhand.tasks.load import shipped_task
 
     bad = 0
     for file in files:
+        shipped = None if Path(file).exists() else shipped_task(file)
         try:
-            kind = validate_file(file)
+            kind = validate_file(shipped or Path(file))
             out.print(f"{file}: ok ({kind})", markup=False)
         except TaskFileError as error:
             bad += 1

@@ -40,6 +40,14 @@ def test_shipped_files_validate():
     assert done.stdout.count(": ok (") == len(SHIPPED)
 
 
+def test_validate_takes_shipped_task_names_like_run():
+    done = paperhand_cli("validate", "squash-fold", "two_valley_folds", "no-such-fold")
+    assert done.returncode == 2
+    assert "squash-fold: ok (task)" in done.stdout
+    assert "two_valley_folds: ok (task)" in done.stdout
+    assert "no-such-fold" in done.stderr and "Traceback" not in done.stderr
+
+
 def test_validate_reports_every_problem_without_a_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("schema: paperhand/task@1\nname: Bad Name\nrobot: dual-arm\nrobot: dual-arm\n")
