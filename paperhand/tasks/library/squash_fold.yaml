@@ -4,6 +4,8 @@ description: >
   The squash fold of Namiki & Yokosawa 2021 (6.4): two valley folds, then the top flap is
   opened and squashed flat so that B lands on C's side of the square base.
 robot: dual-arm
+params:
+  timeout_s: {type: number, default: 600}   # one valley fold takes about 145 s simulated
 world:
   name: origami-table
   with: {fold: [B, A]}   # the corners whose ground-truth distance is reported
@@ -19,4 +21,4 @@ steps:
     with: {bring: B, onto: A}
 success:
   - {coincide: [B, A], within_mm: 20}
-timeout_s: 180
+timeout_s: "${timeout_s}"

@@ -4,6 +4,8 @@ description: >
   Two consecutive valley folds (Namiki & Yokosawa 2021, 6.3): C onto A along the diagonal,
   then B onto D on the folded triangle.
 robot: dual-arm
+params:
+  timeout_s: {type: number, default: 480}   # one valley fold takes about 145 s simulated
 world:
   name: origami-table
   with: {fold: [B, D]}   # the corners whose ground-truth distance is reported
@@ -17,4 +19,4 @@ steps:
     with: {first_bring: C, first_onto: A, second_bring: B, second_onto: D}
 success:
   - {coincide: [B, D], within_mm: 15}
-timeout_s: 120
+timeout_s: "${timeout_s}"
