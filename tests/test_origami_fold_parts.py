@@ -4,9 +4,11 @@ at a time, the corner laid down before the pins leave together, and the pinning 
 the flap's corner."""
 
 import numpy as np
+import pytest
 from doubles import ScriptedHandArm
 
 from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.primitives import apply_fold
 from paperhand.behaviours.primitives._fold import (
     CORNER_HOLD,
     HOLD,
@@ -224,3 +226,19 @@ def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
     assert sorted(first_pin_move) == [HOLD, SECOND_HOLD]  # one move of both
     nail = [p for t, p in robot.commands if t == PRESS and not np.isnan(p).all()]
     assert np.allclose(nail[-1][:2], geometry.mid)  # its hand off the corner markers
+
+
+def test_strokes_run_from_the_crease_middle_out_to_each_end_never_across_it(monkeypatch):
+    monkeypatch.setattr(apply_fold, "fold_edge", lambda *_: None)  # the camera sees no edge
+    node, robot, geometry, _ = _pinned()
+    for _ in node._strokes(geometry):
+        robot.advance()
+    nail = np.array([p for t, p in robot.commands if t == PRESS])
+    down = np.flatnonzero(nail[:, 2] <= CONTACT_HEIGHT_M + 1e-9)
+    passes = np.split(down, np.flatnonzero(np.diff(down) > 1) + 1)  # lifted in between
+    along = [(nail[i, :2] - geometry.mid) @ geometry.along for i in passes]
+    half = node._half_crease(geometry)
+    assert len(along) == 2
+    assert along[0][0] == pytest.approx(0.0, abs=1e-6) and along[0][-1] == pytest.approx(half)
+    assert along[1][0] == pytest.approx(0.0, abs=1e-6) and along[1][-1] == pytest.approx(-half)
+    assert np.all(np.diff(along[0]) >= -1e-9) and np.all(np.diff(along[1]) <= 1e-9)

@@ -60,7 +60,10 @@ class ApplyFoldParams(FoldParams):
         "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
     )
     speed_mm_s: float = Field(25.0, gt=0, le=100, description="speed of sweeps and strokes")
-    strokes: int = Field(1, ge=0, le=6, description="passes along the crease after the sweeps")
+    strokes: int = Field(
+        1, ge=0, le=6,
+        description="passes along the crease after the sweeps, each from its middle out to both ends",
+    )
     crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
     sweep_spacing_mm: float = Field(
         15.0, gt=2, le=100, description="sweeps cross the crease at most this far apart"
@@ -92,9 +95,9 @@ class ApplyFold(ScriptedPrimitive):
     holding hand's third finger then pins the flap by its corner: :meth:`_corner_pin`). Then
     the nail sweeps the loop into the crease, middle first and outward (:meth:`_sweep`; after
     the first sweep the pins are seated again, :meth:`_reseat_pins`), strokes the fold where
-    the camera sees it, lays the flap's corner down (:meth:`_corner_sweep`) and lets go,
-    the pins before the nail (:meth:`_let_go`). The pins and the nail are
-    on different arms, so no sweep or stroke drags a pin.
+    the camera sees it from the middle out (:meth:`_strokes`), lays the flap's corner down
+    (:meth:`_corner_sweep`) and lets go, the pins before the nail (:meth:`_let_go`). The pins
+    and the nail are on different arms, so no sweep or stroke drags a pin.
     """
 
     max_duration_s = 180.0
@@ -283,16 +286,22 @@ class ApplyFold(ScriptedPrimitive):
         return force
 
     def _strokes(self, geometry: FoldGeometry) -> Iterator[None]:
-        """Stroke the crease end to end under impedance where the camera sees the fold now."""
+        """Stroke the fold under impedance where the camera sees it now, from the crease's
+        middle out to one end, then again from the middle out to the other. The stroke
+        pushes what slack the loop still has ahead of it; from the middle out, that leaves
+        at the crease's ends. Stroked end to end, the return pass drove it into the other
+        half, where it rose 40 mm in front of the nail and was shoved along with the whole
+        sheet (seed 1: 50 mm across the table, the fold intact but A's last sighting
+        50 mm off)."""
         p = self.params
         if not p.strokes:
             return
         half = self._half_crease(geometry)
         line = self._seen_fold(geometry)
-        yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
-                               keep_height=False)
         for _ in range(p.strokes):
-            for end in (half, -half, 0.0):
+            for end in (half, -half):
+                yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
+                                       keep_height=False)
                 yield from self.move({PRESS: line(end)}, p.speed_mm_s)
 
     def _half_crease(self, geometry: FoldGeometry) -> float:
