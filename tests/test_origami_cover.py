@@ -9,7 +9,7 @@ from paperhand.behaviours.conditions.coincide import Coincide, CoincideParams
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.origami_vision import look
 from paperhand.perception.colours import RGB
-from paperhand.perception.uncovered import cover_offset
+from paperhand.perception.uncovered import cover_offset, footprint_excess
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 from paperhand.sheet import SheetSpec
 
@@ -130,3 +130,18 @@ def test_coincide_out_of_the_plane_sees_a_corner_standing_up_over_its_target():
     assert not holds and "20.00 mm" in message and "+20.0 mm in height" in message
     holds, message = _coincide([_a_alone(), standing])
     assert holds and "0.00 mm" in message
+
+
+def test_coincide_is_not_fooled_by_the_target_showing_through_at_the_lying_marker_edge():
+    covering, lying = _frame((0, 0))
+    covering.rgb[50:58, 75:78] = np.array(RGB["orange"]) * 255  # C's right 3 columns show A
+    assert cover_offset(covering, "orange", lying, SIDE_M, "yellow").width_m > 2 * M_PER_PX
+    holds, message = _coincide([_a_alone(), covering])
+    assert holds and "0.00 mm" in message
+
+
+@pytest.mark.parametrize("offset_px", [(2, 1), (-1, -2), (3, 0)])
+def test_the_joint_footprint_gives_an_offset_in_both_directions(offset_px):
+    frame, lying = _frame(offset_px)
+    expected = np.linalg.norm(offset_px) * M_PER_PX
+    assert footprint_excess(frame, "orange", "yellow", lying, SIDE_M) == pytest.approx(expected)

@@ -10,6 +10,13 @@ The target's colour inside the lying marker's outline is not uncovered: the offs
 only what lies beside it. In simulation it shows there where the two layers press into each
 other a fraction of a millimetre and the renderer draws the lower one through the upper one
 (measured: 88 mm² of a hidden marker inside the one lying on it, 0.2 mm off by ground truth).
+
+Where the show-through reaches the lying marker's edge, it eats into the outline itself and
+looks like a sliver beside it (seed 1: a 5 mm strip, 0.13 mm off by ground truth). The sliver
+still gives the way to move (:func:`cover_offset`); how far off the two are, to judge a fold,
+comes from their joint footprint (:func:`footprint_excess`): two markers of one size cover
+one marker's square when they coincide and a longer rectangle when they do not, whichever
+colour the renderer or a finger shows inside it.
 """
 
 from __future__ import annotations
@@ -106,3 +113,25 @@ def cover_offset(
     norm = float(np.linalg.norm(towards))
     direction = towards / norm if norm > 1e-6 else None
     return CoverOffset(sliver.area_m2 / side_m, direction, sliver.pixels)
+
+
+def footprint_excess(
+    frame: Frame, hidden_colour: str, lying_colour: str, lying_xy: np.ndarray, side_m: float
+) -> float:
+    """How far (m) the joint footprint of the lying marker and the hidden one under it reaches
+    beyond one marker's square, along the lying marker's sides (0 when nothing shows). Both
+    colours' pixels near ``lying_xy`` count; their extent along each side, in whole pixels,
+    less the side, makes the two components of the offset."""
+    radius_m = 1.5 * side_m
+    found = [_near(frame, c, lying_xy, radius_m) for c in (lying_colour, hidden_colour)]
+    if found[0][0].size == 0:
+        return 0.0
+    pixels = [np.stack([cols, rows], axis=1).astype(np.float32) for rows, cols, _, _ in found]
+    _, _, angle = cv2.minAreaRect(pixels[0])
+    theta = np.radians(angle)
+    sides = np.array([[np.cos(theta), np.sin(theta)], [-np.sin(theta), np.cos(theta)]])
+    spans = np.ptp(np.concatenate(pixels) @ sides.T, axis=0) + 1.0
+    depth = np.concatenate([d for _, _, d, _ in found])
+    metres_per_px = float(np.median(depth)) / frame.intrinsics.fx
+    excess = np.clip(spans * metres_per_px - side_m, 0.0, None)
+    return float(np.hypot(*excess))

@@ -10,7 +10,7 @@ from paperhand.behaviours.origami_vision import CAMERA, look, tracker
 from paperhand.behaviours.registry import PointName, condition
 from paperhand.params import Params
 from paperhand.perception.corners import CornerEstimate, CornerTracker
-from paperhand.perception.uncovered import cover_offset
+from paperhand.perception.uncovered import footprint_excess
 from paperhand.sheet import MARKER_SIDE_MM
 
 
@@ -37,9 +37,9 @@ class Coincide(Condition[CoincideParams]):
     | markers seen                         | distance                                     |
     |--------------------------------------|----------------------------------------------|
     | both                                 | between their centroids                      |
-    | one hidden, last seen within a side  | the uncovered part of the hidden one's       |
-    | of the other (which may show only in | marker, over the marker side                 |
-    | part, under a finger)                |                                              |
+    | one hidden, last seen within a side  | how far the two markers' joint footprint     |
+    | of the other (which may show only in | reaches beyond one marker's square (the      |
+    | part, under a finger)                | uncovered part of the hidden one)            |
     | one hidden farther away, or neither  | between the centroids, last sightings kept   |
     | shows at all                         |                                              |
 
@@ -69,10 +69,10 @@ class Coincide(Condition[CoincideParams]):
         if lying is not None and corners.frame is not None:
             hidden, on_top, where = lying
             markers = self.context.sheet.markers
-            offset = cover_offset(corners.frame, markers[hidden], where[:2],
-                                  MARKER_SIDE_MM / 1000.0, lying_colour=markers[on_top])
+            off_m = footprint_excess(corners.frame, markers[hidden], markers[on_top], where[:2],
+                                     MARKER_SIDE_MM / 1000.0)
             height_m = 0.0 if self.params.in_plane else float(where[2] - seen[hidden].position[2])
-            distance_mm = float(np.hypot(offset.width_m, height_m) * 1000.0)
+            distance_mm = float(np.hypot(off_m, height_m) * 1000.0)
             note = f" (uncovered part of {hidden}'s marker under {on_top}'s"
             note += ")" if self.params.in_plane else f", {height_m * 1000:+.1f} mm in height)"
         self.context.signal(f"distance_{first}{second}_mm", distance_mm)
