@@ -132,6 +132,16 @@ def test_coincide_out_of_the_plane_sees_a_corner_standing_up_over_its_target():
     assert holds and "0.00 mm" in message
 
 
+def test_coincide_counts_no_height_for_a_corner_last_seen_coming_down_onto_its_target():
+    coming_down, _ = _frame((0, 0))
+    coming_down.rgb[50:58, 70:78] = np.array(RGB["yellow"]) * 255  # A hidden under C
+    coming_down.depth[50:58, 70:78] = 0.494  # C 6 mm up, on its way down
+    landed, _ = _frame((0, 0))
+    landed.rgb[50:58, 70:78] = np.array(RGB["orange"]) * 255  # A shows through C: C stale
+    holds, message = _coincide([_a_alone(), coming_down, landed], in_plane=False)
+    assert holds and "0.00 mm" in message and "-6.0 mm in height, not counted" in message
+
+
 def test_coincide_is_not_fooled_by_the_target_showing_through_at_the_lying_marker_edge():
     covering, lying = _frame((0, 0))
     covering.rgb[50:58, 75:78] = np.array(RGB["orange"]) * 255  # C's right 3 columns show A

@@ -47,9 +47,12 @@ class Coincide(Condition[CoincideParams]):
     one's last sighting would trust a stale position and a centroid that any finger over the
     lying marker shifts.
 
-    With ``in_plane: false`` every row counts height too; for a lying marker, its depth over
-    the hidden one's last sighting. A fold whose corner springs up off its target is then
-    not done, however well the two line up seen from above.
+    With ``in_plane: false`` every row counts height too; for a lying marker, how far it
+    stands above the hidden one's last sighting. A fold whose corner springs up off its
+    target is then not done, however well the two line up seen from above. A lying marker
+    below that sighting counts no height: the hidden one was last seen coming down onto it
+    (where the layers press into each other, the renderer may show the lower marker over
+    the upper one; seed 7 read 6.3 mm "below" for a fold 0.18 mm off).
     """
 
     def evaluate(self) -> tuple[bool, str]:
@@ -72,9 +75,13 @@ class Coincide(Condition[CoincideParams]):
             off_m = footprint_excess(corners.frame, markers[hidden], markers[on_top], where[:2],
                                      MARKER_SIDE_MM / 1000.0)
             height_m = 0.0 if self.params.in_plane else float(where[2] - seen[hidden].position[2])
-            distance_mm = float(np.hypot(off_m, height_m) * 1000.0)
+            distance_mm = float(np.hypot(off_m, max(height_m, 0.0)) * 1000.0)
             note = f" (uncovered part of {hidden}'s marker under {on_top}'s"
-            note += ")" if self.params.in_plane else f", {height_m * 1000:+.1f} mm in height)"
+            if not self.params.in_plane:
+                note += f", {height_m * 1000:+.1f} mm in height"
+                if height_m < 0:
+                    note += f", not counted: {hidden} was last seen above, on its way down"
+            note += ")"
         self.context.signal(f"distance_{first}{second}_mm", distance_mm)
         message = f"{first}–{second} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
         return distance_mm <= self.params.within_mm, message
