@@ -9,9 +9,11 @@ wall clock): physics steps, camera rendering, marker vision, IK, the rest (tree,
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from collections import defaultdict
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import paperhand.perception.corners as corners
@@ -36,6 +38,7 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--task", default="valley-fold")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--json", help="also write the run's result here")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="a task parameter, e.g. timeout_s=40 to bound the episode")
     args = parser.parse_args()
@@ -49,6 +52,8 @@ def main() -> None:
                  overrides=dict(item.split("=", 1) for item in args.set))
     wall = time.perf_counter() - start
     sim = result.get("sim_time_s", 0.0)
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1, default=str))
     print(f"{args.task} seed {args.seed}: {result['status']} ({result['reason']})")
     print(f"simulated {sim:.2f} s in {wall:.1f} s wall: real-time factor {sim / wall:.3f}")
     other = wall - sum(SPENT.values())

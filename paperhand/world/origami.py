@@ -19,6 +19,7 @@ from paperhand.robots.interface import HandArm, RobotFault
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
+from paperhand.world.fold_truth import FoldLine, crease_report, fixed_part_drift_mm
 from paperhand.world.origami_robot import CameraSpec, DualArmRobot
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
@@ -26,9 +27,9 @@ from paperhand.world.paper_sheet import (
     paint_markers,
     sheet_assets,
     sheet_body,
-    union_jack,
 )
 from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
+from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 TABLE_HALF_M = 0.35
 CAMERA = "overhead"
@@ -42,8 +43,13 @@ class OrigamiParams(Params):
     rgb_noise: float = Field(2.0, ge=0, description="camera RGB noise σ (0-255)")
     depth_noise_mm: float = Field(0.5, ge=0, description="depth noise σ")
     camera_size_px: tuple[int, int] = Field((400, 300), description="width, height")
-    cells: int = Field(16, ge=4, le=32, description="mesh cells per side (even)")
+    mesh_spacing_mm: float = Field(
+        10.0, ge=4, le=25, description="vertex spacing of the sheet's lattice mesh"
+    )
     timestep_s: float = Field(0.001, gt=0, le=0.002, description="physics and control period")
+    solver_tolerance: float = Field(
+        1e-8, gt=0, le=1e-3, description="Newton solver tolerance"
+    )
     impratio: float = Field(10.0, ge=1, le=100, description="friction-to-normal impedance "
                             "ratio (elliptic cones): higher lets less paper creep under a pin")
     finger_stop_mm: float = Field(
@@ -70,13 +76,15 @@ class OrigamiWorld(SimWorld):
         size = np.array(sheet.size_mm) / 1000.0
         rotation = _rot2(self.yaw)
         origin = np.r_[self.offset - rotation @ (size / 2), 0.0002]
-        self.rest_points, _ = union_jack(params.cells, tuple(size))
-        self.point_vertex = {
-            name: int(np.argmin(np.linalg.norm(self.rest_points[:, :2] - sheet.point(name), axis=1)))
-            for name in sheet.points
+        self.mesh = lattice(tuple(size), params.mesh_spacing_mm / 1000.0)
+        self.rest_points = self.mesh.points
+        self.point_weights = {name: self.mesh.locate(sheet.point(name)) for name in sheet.points}
+        corners = {
+            n: int(np.argmin(np.linalg.norm(self.rest_points[:, :2] - sheet.point(n), axis=1)))
+            for n in sheet.points if _is_corner(sheet, n)
         }
-        corners = {n: v for n, v in self.point_vertex.items() if _is_corner(sheet, n)}
-        model_xml = _scene_xml(params, sheet, origin, self.yaw, paper_mu, table_mu, corners)
+        model_xml = _scene_xml(params, sheet, origin, self.yaw, paper_mu, table_mu, corners,
+                               self.mesh)
         self.model = mujoco.MjModel.from_xml_string(model_xml)
         self.model.vis.quality.offsamples = 0
         paint_markers(self.model, sheet)
@@ -100,10 +108,11 @@ class OrigamiWorld(SimWorld):
         )
         self.pinch = PinchModel(
             self.model,
+            self.flex_id,
             {n: self.vert0 + v for n, v in corners.items()},
-            ["m1", "m2"],
+            {f: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
+             for f in ("m1", "m2")},
             PinchRule(),
-            self._pressing_force,
         )
         for _ in range(200):
             mujoco.mj_step(self.model, self.data)
@@ -116,9 +125,6 @@ class OrigamiWorld(SimWorld):
     def _vertices(self) -> np.ndarray:
         n = self.model.flex_vertnum[self.flex_id]
         return self.data.flexvert_xpos[self.vert0 : self.vert0 + n]
-
-    def _pressing_force(self, fingertip: str) -> float:
-        return float(np.linalg.norm(self._robot.fingertip_force(fingertip)))
 
     def _grip(self, fingertip: str, closed: bool) -> None:
         self.pinch.command(fingertip, closed, self.data)
@@ -137,39 +143,27 @@ class OrigamiWorld(SimWorld):
 
     def point_position(self, name: str) -> np.ndarray:
         """Ground truth: where a named sheet point is now (m)."""
-        return self._vertices()[self.point_vertex[name]].copy()
+        vertices, weights = self.point_weights[name]
+        return weights @ self._vertices()[vertices]
 
     def metrics(self) -> dict[str, Any]:
         bring, onto = self.params.fold
-        x = self._vertices()
         p, q = self.point_position(bring), self.point_position(onto)
-        creased = self.crease.creased_edges()
-        line = self._crease_line_edges(bring, onto)
-        on_line = [e for e in creased if e in line]
+        size = (self.sheet.size_mm[0] / 1000.0, self.sheet.size_mm[1] / 1000.0)
+        line = FoldLine.between(self.sheet.point(bring), self.sheet.point(onto), size)
+        spacing = self.params.mesh_spacing_mm / 1000.0
         return {
             "fold": f"{bring}->{onto}",
             "corner_error_mm": float(np.linalg.norm(p[:2] - q[:2]) * 1000),
             "corner_error_3d_mm": float(np.linalg.norm(p - q) * 1000),
-            "creased_edges": len(creased),
-            "crease_line_edges": len(line),
-            "crease_on_line_fraction": len(on_line) / len(line) if line else 0.0,
-            "stray_creased_edges": len(creased) - len(on_line),
-            "crease_formed": bool(line) and len(on_line) >= 0.8 * len(line),
-            "sheet_drift_mm": float(
-                np.linalg.norm(x[:, :2].mean(0) - self.start_positions[:, :2].mean(0)) * 1000
-            ),
+            **crease_report(line, self.rest_points, self.crease.edges,
+                            self.crease.creased_edges(), spacing),
+            "sheet_drift_mm": fixed_part_drift_mm(line, self.rest_points, self.start_positions,
+                                                  self._vertices(), spacing),
             "sheet_yaw_deg": float(np.degrees(self.yaw)),
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
         }
-
-    def _crease_line_edges(self, bring: str, onto: str) -> set[int]:
-        p, q = self.sheet.point(bring), self.sheet.point(onto)
-        mid, normal = (p + q) / 2, (p - q) / np.linalg.norm(p - q)
-        rest = self.rest_points[:, :2]
-        on = np.abs((rest - mid) @ normal) < 1e-4
-        edges = self.crease.edges
-        return {int(i) for i in self.crease.interior if on[edges[i, 0]] and on[edges[i, 1]]}
 
     def close(self) -> None:
         self._robot.close()
@@ -194,6 +188,7 @@ def _scene_xml(
     paper_mu: float,
     table_mu: float,
     corners: dict[str, int],
+    mesh: SheetMesh,
 ) -> str:
     robot_body, actuators, sensors = dual_arm.robot_parts()
     w, h = params.camera_size_px
@@ -201,7 +196,8 @@ def _scene_xml(
     corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
     return f"""<mujoco model="origami-table">
   <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton" cone="elliptic"
-    impratio="{params.impratio}"/>
+    impratio="{params.impratio}" tolerance="{params.solver_tolerance}">
+    <flag refsafe="disable"/></option>
   <visual><global offwidth="{max(w, 640)}" offheight="{max(h, 480)}"/>
     <quality shadowsize="0" offsamples="0"/></visual>
   <asset>{sheet_assets(sheet)}</asset>
@@ -216,7 +212,7 @@ def _scene_xml(
       solref="{dual_arm.CONTACT_SOLREF}"/>
     <camera name="{CAMERA}" pos="0 0 0.55" xyaxes="1 0 0 0 1 0" fovy="40"/>
     {robot_body}
-    {sheet_body(sheet, origin, yaw, params.cells, material)}
+    {sheet_body(sheet, origin, yaw, mesh, material)}
   </worldbody>
   <equality>{pinch_equalities_xml(["m1", "m2"], corner_bodies)}</equality>
   <actuator>{actuators}</actuator>

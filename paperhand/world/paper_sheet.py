@@ -1,9 +1,8 @@
 """A sheet of printer paper as a MuJoCo flex shell, with its coloured corner markers.
 
-The mesh is a 'union jack' triangulation: cell (i, j) is split along the diagonal whose
-direction alternates with i + j, so both diagonals and both midlines of the square lie on mesh
-edges, where creases can form. Marker squares are painted into the sheet's texture, so the
-camera sees them on both faces wherever the paper is.
+The mesh is the lattice of :mod:`paperhand.world.sheet_mesh`, the same for every task, so no
+fold hinges on a line that was built into it. Marker squares are painted into the sheet's
+texture, so the camera sees them on both faces wherever the paper is.
 """
 
 from __future__ import annotations
@@ -15,6 +14,7 @@ import numpy as np
 
 from paperhand.perception.colours import RGB
 from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
+from paperhand.world.sheet_mesh import SheetMesh
 
 SHEET_NAME = "paper"
 TEXTURE_PX_PER_MM = 2
@@ -31,27 +31,9 @@ class PaperMaterial:
     damping: float = 2.0e-5
     radius_m: float = 2.0e-4
     friction: float = 0.5
-
-
-def union_jack(cells: int, size_m: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices (N×3, sheet frame, metres) and triangles (M×3) of the mesh."""
-    w, h = size_m
-    xs = np.linspace(0.0, w, cells + 1)
-    ys = np.linspace(0.0, h, cells + 1)
-    points = np.array([(x, y, 0.0) for y in ys for x in xs])
-
-    def index(i: int, j: int) -> int:
-        return j * (cells + 1) + i
-
-    triangles = []
-    for j in range(cells):
-        for i in range(cells):
-            a, b, c, d = index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)
-            if (i + j) % 2 == 0:
-                triangles += [(a, b, c), (a, c, d)]
-            else:
-                triangles += [(a, b, d), (b, c, d)]
-    return points, np.array(triangles)
+    solref: str = "0.002 1"
+    """Paper on paper as stiff as every other paper contact of the world: at MuJoCo's default
+    (0.02 s) a 3 N press pushes an upper layer through the lower one."""
 
 
 def marker_squares(sheet: SheetSpec, side_mm: float = MARKER_SIDE_MM) -> dict[str, tuple[float, ...]]:
@@ -91,12 +73,12 @@ def sheet_body(
     sheet: SheetSpec,
     origin: np.ndarray,
     yaw_rad: float,
-    cells: int = 16,
+    mesh: SheetMesh,
     material: PaperMaterial = PaperMaterial(),
 ) -> str:
     """MJCF of the flex: the sheet's A corner at ``origin`` (m), rotated by ``yaw_rad``."""
     size_m = (sheet.size_mm[0] / 1000.0, sheet.size_mm[1] / 1000.0)
-    points, triangles = union_jack(cells, size_m)
+    points, triangles = mesh.points, mesh.triangles
     uv = np.column_stack([points[:, 0] / size_m[0], points[:, 1] / size_m[1]])
     mass_kg = material.grammage_g_m2 * size_m[0] * size_m[1] / 1000.0
     xml_points = " ".join(f"{x:.6f} {y:.6f} {z:.6f}" for x, y, z in points)
@@ -108,7 +90,7 @@ def sheet_body(
         texcoord="{" ".join(f"{u:.6f}" for u in uv.ravel())}">
         <elasticity young="{material.young_pa}" poisson="{material.poisson}"
           thickness="{material.thickness_m}" elastic2d="both" damping="{material.damping}"/>
-        <contact solimp="0.9999 0.99999 0.001" friction="{material.friction}" condim="3"
+        <contact solimp="0.9999 0.99999 0.001" solref="{material.solref}" friction="{material.friction}" condim="3"
           contype="3" conaffinity="3"
           selfcollide="auto"/>
       </flexcomp>"""

@@ -1,15 +1,26 @@
 """A fingertip pinch on the sheet's edge: the nail slipped under the edge against the pad.
 
 MuJoCo cannot resolve a nail sliding under a 0.1 mm edge, so the pinch is modelled as what it
-does: while a pinch is commanded closed and the fingertip presses the sheet within
-``edge_reach_m`` of a corner with at least ``min_force_n``, a ``connect`` equality holds that
-corner to the fingertip. It slips (opens) when the force it carries exceeds the friction it
-can hold, ``friction`` × ``grip_force_n``. Nothing else ever holds the paper.
+does, from contacts only:
+
+| commanded | fingertip touches the sheet             | corner within reach | result          |
+|-----------|-----------------------------------------|---------------------|-----------------|
+| closed    | with ≥ ``min_force_n`` (contact normal) | of the contact point| catches it      |
+| closed    | no, or lighter                          | —                   | waits           |
+| closed    | —                                       | no                  | waits           |
+| open      | —                                       | —                   | lets go         |
+
+"Within reach" is ``edge_reach_m`` from the point where the fingertip touches the paper. A
+caught corner is held by a ``connect`` equality whose anchor on the fingertip moves, over
+``close_s``, from where the corner was to the point of the fingertip's surface nearest it: the
+nail slides under the edge and draws the corner in against the pad, where it is held with no
+offset. From then on it slips (the pinch opens) when the force the equality carries
+exceeds the friction the grip holds, ``friction`` × ``grip_force_n``. Nothing else ever holds
+the paper.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -22,6 +33,7 @@ class PinchRule:
     min_force_n: float = 0.3
     grip_force_n: float = 3.0
     friction: float = 1.0
+    close_s: float = 0.3
 
 
 def equality_name(fingertip: str, corner: str) -> str:
@@ -38,30 +50,38 @@ def pinch_equalities_xml(fingertips: list[str], corner_bodies: dict[str, str]) -
     )
 
 
+@dataclass(frozen=True)
+class Touch:
+    """Where a fingertip touches the sheet and how hard it presses (sum of normal forces)."""
+
+    point: np.ndarray
+    force_n: float
+
+
 class PinchModel:
     def __init__(
         self,
         model: mujoco.MjModel,
+        flex_id: int,
         corner_vertices: dict[str, int],
-        fingertips: list[str],
+        tip_geoms: dict[str, int],
         rule: PinchRule,
-        pressing_force: Callable[[str], float],
     ) -> None:
         self.model = model
         self.rule = rule
+        self.flex_id = flex_id
         self.corner_vertices = corner_vertices
-        self._pressing = pressing_force
+        self.tip_geoms = tip_geoms
         self._eq = {
             (f, c): mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, equality_name(f, c))
-            for f in fingertips
+            for f in tip_geoms
             for c in corner_vertices
         }
-        self._tip_body = {
-            f: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{f}_tip_body")
-            for f in fingertips
-        }
+        self._tip_body = {f: int(model.geom_bodyid[g]) for f, g in tip_geoms.items()}
+        self._force = np.zeros(6)
         self.closed: set[str] = set()
         self.holding: dict[str, str] = {}
+        self._closing: dict[str, tuple[float, np.ndarray, np.ndarray]] = {}
         self.events: list[tuple[float, str, str]] = []
 
     def command(self, fingertip: str, closed: bool, data: mujoco.MjData) -> None:
@@ -76,37 +96,76 @@ class PinchModel:
         for fingertip in list(self.closed):
             if fingertip not in self.holding:
                 self._try_catch(fingertip, data)
-            elif self._carried_force(fingertip, data) > self.rule.friction * self.rule.grip_force_n:
+            elif fingertip in self._closing:
+                self._draw_in(fingertip, data)
+            elif self.carried_force(fingertip, data) > self.rule.friction * self.rule.grip_force_n:
                 self._open(fingertip, data, "slipped")
                 self.closed.discard(fingertip)
 
+    def touch(self, fingertip: str, data: mujoco.MjData) -> Touch | None:
+        """The fingertip's contacts with the sheet: their force-weighted point and total
+        normal force, or None where it does not touch the sheet."""
+        geom = self.tip_geoms[fingertip]
+        n = data.ncon
+        mine = (data.contact.geom[:n] == geom).any(axis=1)
+        on_sheet = (data.contact.flex[:n] == self.flex_id).any(axis=1)
+        total, point = 0.0, np.zeros(3)
+        for i in np.flatnonzero(mine & on_sheet):
+            mujoco.mj_contactForce(self.model, data, int(i), self._force)
+            normal = abs(float(self._force[0]))
+            total += normal
+            point += normal * data.contact.pos[i]
+        if total <= 0.0:
+            return None
+        return Touch(point / total, total)
+
     def _try_catch(self, fingertip: str, data: mujoco.MjData) -> None:
-        if self._pressing(fingertip) < self.rule.min_force_n:
+        touch = self.touch(fingertip, data)
+        if touch is None or touch.force_n < self.rule.min_force_n:
             return
-        tip = data.xpos[self._tip_body[fingertip]]
-        best, distance = None, np.inf
-        for corner, vertex in self.corner_vertices.items():
-            gap = float(np.linalg.norm(data.flexvert_xpos[vertex] - tip))
-            if gap < distance:
-                best, distance = corner, gap
-        if best is None or distance > self.rule.edge_reach_m + 0.006:
+        corner, gap = min(
+            ((c, float(np.linalg.norm(data.flexvert_xpos[v] - touch.point)))
+             for c, v in self.corner_vertices.items()),
+            key=lambda item: item[1],
+        )
+        if gap > self.rule.edge_reach_m:
             return
-        eq = self._eq[(fingertip, best)]
-        rotation = data.xmat[self._tip_body[fingertip]].reshape(3, 3)
-        local = rotation.T @ (data.flexvert_xpos[self.corner_vertices[best]] - tip)
+        body = self._tip_body[fingertip]
+        centre = data.xpos[body]
+        radius = float(self.model.geom_size[self.tip_geoms[fingertip], 0])
+        corner_at = data.flexvert_xpos[self.corner_vertices[corner]]
+        direction = corner_at - centre
+        direction /= max(float(np.linalg.norm(direction)), 1e-9)
+        rotation = data.xmat[body].reshape(3, 3)
+        pad = rotation.T @ (direction * radius)
+        now = rotation.T @ (corner_at - centre)
+        eq = self._eq[(fingertip, corner)]
         self.model.eq_data[eq, 0:3] = 0.0
-        self.model.eq_data[eq, 3:6] = local
+        self.model.eq_data[eq, 3:6] = now
         data.eq_active[eq] = 1
-        self.holding[fingertip] = best
-        self.events.append((float(data.time), fingertip, f"caught {best}"))
+        self._closing[fingertip] = (float(data.time), now, pad)
+        self.holding[fingertip] = corner
+        self.events.append((float(data.time), fingertip, f"caught {corner} {gap * 1000:.1f} mm"))
+
+    def _draw_in(self, fingertip: str, data: mujoco.MjData) -> None:
+        start, now, pad = self._closing[fingertip]
+        done = min(1.0, (float(data.time) - start) / max(self.rule.close_s, 1e-9))
+        eq = self._eq[(fingertip, self.holding[fingertip])]
+        self.model.eq_data[eq, 3:6] = now + (pad - now) * done
+        if done >= 1.0:
+            del self._closing[fingertip]
 
     def _open(self, fingertip: str, data: mujoco.MjData, why: str) -> None:
+        self._closing.pop(fingertip, None)
         corner = self.holding.pop(fingertip, None)
         if corner is not None:
             data.eq_active[self._eq[(fingertip, corner)]] = 0
             self.events.append((float(data.time), fingertip, f"{why} {corner}"))
 
-    def _carried_force(self, fingertip: str, data: mujoco.MjData) -> float:
+    def carried_force(self, fingertip: str, data: mujoco.MjData) -> float:
+        """Force (N) that the held corner's equality carries; 0 when nothing is held."""
+        if fingertip not in self.holding:
+            return 0.0
         eq = self._eq[(fingertip, self.holding[fingertip])]
         rows = np.flatnonzero(
             (data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & (data.efc_id == eq)
