@@ -22,6 +22,7 @@ import py_trees
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours.context import RunContext
 from paperhand.perception import marker_count
+from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.session import load
 from paperhand.tasks.compiler import compile_task
 from paperhand.world.catalog import worlds
@@ -65,7 +66,8 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
     graph = load(task, overrides)
     world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
     tree = compile_task(graph)
-    context = RunContext(robot=world.robot, sheet=graph.sheet, rng=np.random.default_rng(seed))
+    context = RunContext(robot=InterfaceOnly(world.robot), sheet=graph.sheet,
+                         rng=np.random.default_rng(seed))
     robot = world.robot
     watchdog = _timed_watchdog(robot)
     tree.setup(context=context)

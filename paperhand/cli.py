@@ -57,6 +57,7 @@ def validate(
 
     Example: paperhand validate my_fold.yaml paperhand:folds.yaml squash-fold
     """
+    from paperhand.catalog import default_catalog
     from paperhand.tasks.library_check import validate_file
     from paperhand.tasks.load import shipped_task
 
@@ -64,7 +65,7 @@ def validate(
     for file in files:
         shipped = None if Path(file).exists() else shipped_task(file)
         try:
-            kind = validate_file(shipped or Path(file))
+            kind = validate_file(shipped or Path(file), default_catalog())
             out.print(f"{file}: ok ({kind})", markup=False)
         except TaskFileError as error:
             bad += 1

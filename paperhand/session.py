@@ -17,6 +17,7 @@ import numpy as np
 from paperhand.behaviours.context import RunContext
 from paperhand.catalog import default_catalog
 from paperhand.robots.interface import RobotFault
+from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.diagnostics import TaskFileError
 from paperhand.tasks.graph import TaskGraph
@@ -106,7 +107,7 @@ def run(
     try:
         world = spec.build(graph.world_params, graph.sheet, seed)
         tree = compile_task(graph)
-        context = RunContext(robot=world.robot, sheet=graph.sheet,
+        context = RunContext(robot=InterfaceOnly(world.robot), sheet=graph.sheet,
                              rng=np.random.default_rng(seed))
         watchers = list(observers(out_dir) if observers and out_dir is not None else ())
         outcome = run_tree(tree, context, graph.timeout_s, graph.name, watchers)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from paperhand.perception.colours import RGB
+from paperhand.palette import RGB
 from paperhand.perception.corners import CornerTracker, find_markers
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 

@@ -8,7 +8,7 @@ from doubles import ScriptedHandArm
 from paperhand.behaviours.conditions.coincide import Coincide, CoincideParams
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.origami_vision import look
-from paperhand.perception.colours import RGB
+from paperhand.palette import RGB
 from paperhand.perception.uncovered import cover_offset, footprint_excess
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 from paperhand.sheet import SheetSpec

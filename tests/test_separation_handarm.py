@@ -8,8 +8,8 @@ import pytest
 
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo renders)
 from paperhand.robots.interface import RobotError, RobotFault
+from paperhand.robots.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 from paperhand.robots.pd import PDGains, pd_torque
-from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 
 TOY = """
 <mujoco>

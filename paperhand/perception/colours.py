@@ -1,8 +1,8 @@
 """The marker palette: colour name -> HSV detection range (OpenCV HSV, H in 0..179).
 
 Task files may only name marker colours listed here; the validator asks :func:`known_colours`.
-The rendered marker colours (``RGB``) are what the simulated world paints, so detection and
-rendering agree by construction of the palette, not by peeking at the world.
+Each range covers the printed colour of the same name in :data:`paperhand.palette.RGB`, so
+detection and rendering agree by construction of the palette, not by peeking at the world.
 """
 
 from __future__ import annotations
@@ -24,13 +24,6 @@ PALETTE: dict[str, ColourRange] = {
     "yellow": ColourRange(hue=(24, 36)),
     "green": ColourRange(hue=(50, 80)),
     "purple": ColourRange(hue=(128, 155), saturation=(90, 255), value=(50, 255)),
-}
-
-RGB: dict[str, tuple[float, float, float]] = {
-    "orange": (1.0, 0.45, 0.05),
-    "yellow": (0.95, 0.85, 0.05),
-    "green": (0.1, 0.75, 0.2),
-    "purple": (0.55, 0.15, 0.75),
 }
 
 

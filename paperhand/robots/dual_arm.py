@@ -180,12 +180,15 @@ def _position(joint: str, kp: float, kv: float, limit: float) -> str:
     )
 
 
+def ft_sensor(finger: str) -> str:
+    """The force sensor of a fingertip: at its site in the tip body, read in the site's frame."""
+    return f"{finger}_ft_force"
+
+
 def _sensors_xml() -> str:
-    out = []
-    for name in ("m1", "m2"):
-        out.append(f'<force name="{name}_ft_force" site="{name}_ft_site"/>')
-        out.append(f'<torque name="{name}_ft_torque" site="{name}_ft_site"/>')
-    return "".join(out)
+    return "".join(
+        f'<force name="{ft_sensor(name)}" site="{name}_ft_site"/>' for name in FINGERTIPS
+    )
 
 
 def robot_parts() -> tuple[str, str, str]:

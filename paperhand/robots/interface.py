@@ -3,8 +3,8 @@
 A behaviour sees the world as a robot would: its own clock, joint states, fingertip poses and
 forces, and camera frames. It acts by handing references to the robot's own controllers
 (joint position targets, periodic joint trajectories, fingertip targets, impedance set-points),
-which the robot runs at its control rate (1 kHz) between decisions. The MuJoCo backend in
-``paperhand.world`` implements this; a real robot would implement the same class.
+which the robot runs at its control rate (1 kHz) between decisions. The MuJoCo backends in
+``paperhand.robots`` implement this; a real robot would implement the same class.
 
 Time only moves through :meth:`HandArm.advance`, which runs the controllers for one decision
 period. Nothing in a behaviour reads the wall clock.

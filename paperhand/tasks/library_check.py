@@ -20,14 +20,10 @@ from paperhand.tasks.source import YMap, load_file
 from paperhand.tasks.validation import validate
 
 
-def validate_file(path: Path, catalog: Catalog | None = None) -> str:
+def validate_file(path: Path, catalog: Catalog) -> str:
     """Validate a task or library file; returns ``"task"`` or ``"library"``."""
     if str(path).startswith(LIBRARY_PREFIX):
         path = LIBRARY_DIR / str(path).removeprefix(LIBRARY_PREFIX)
-    if catalog is None:
-        from paperhand.catalog import default_catalog
-
-        catalog = default_catalog()
     if not path.is_file():
         raise TaskFileError([Diagnostic(Mark(str(path), 1, 1), "no such file",
                                         hint="check the path (shipped files: paperhand:NAME.yaml)")])

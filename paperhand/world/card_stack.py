@@ -18,12 +18,12 @@ from pydantic import Field, model_validator
 
 from paperhand.params import Params
 from paperhand.robots import senoo_hand
+from paperhand.robots.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 from paperhand.robots.pd import PDGains
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
 from paperhand.world.card_stack_scene import CameraRig, Follower, StackGeometry, scene_xml
 from paperhand.world.card_stack_truth import StackTruth
-from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 
 FEED_CONTACT_D, FEED_CONTACT_N = 0.061671, -0.035583
 """Centre of the feed fingertip at its Table 1 stroke boundary (the pressing extreme), in the

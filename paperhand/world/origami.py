@@ -16,10 +16,10 @@ from pydantic import Field
 from paperhand.params import Params
 from paperhand.robots import dual_arm
 from paperhand.robots.interface import HandArm, RobotFault
+from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
-from paperhand.world.origami_robot import CameraSpec, DualArmRobot
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
     PaperMaterial,
@@ -41,6 +41,10 @@ class OrigamiParams(Params):
     table_friction: tuple[float, float] = Field((0.35, 0.45), description="table μ range")
     rgb_noise: float = Field(2.0, ge=0, description="camera RGB noise σ (0-255)")
     depth_noise_mm: float = Field(0.5, ge=0, description="depth noise σ")
+    force_noise_n: float = Field(
+        1 / 160, ge=0, description="fingertip force sensor noise σ (N): the resolution of an "
+        "ATI Nano17 (SI-25-0.25), a 17 mm 6-axis F/T sensor of fingertip size"
+    )
     camera_size_px: tuple[int, int] = Field((400, 300), description="width, height")
     cells: int = Field(16, ge=4, le=32, description="mesh cells per side (even)")
     timestep_s: float = Field(0.001, gt=0, le=0.002, description="physics and control period")
@@ -96,7 +100,7 @@ class OrigamiWorld(SimWorld):
         camera = CameraSpec(CAMERA, w, h, params.depth_noise_mm / 1000.0, params.rgb_noise)
         self._robot = DualArmRobot(
             self.model, self.data, [camera], np.random.default_rng(seed + 7919),
-            after_step=self._after_step, grip=self._grip,
+            after_step=self._after_step, grip=self._grip, force_noise_n=params.force_noise_n,
         )
         self.pinch = PinchModel(
             self.model,
@@ -118,7 +122,7 @@ class OrigamiWorld(SimWorld):
         return self.data.flexvert_xpos[self.vert0 : self.vert0 + n]
 
     def _pressing_force(self, fingertip: str) -> float:
-        return float(np.linalg.norm(self._robot.fingertip_force(fingertip)))
+        return float(np.linalg.norm(self._robot.contact_force(fingertip)))
 
     def _grip(self, fingertip: str, closed: bool) -> None:
         self.pinch.command(fingertip, closed, self.data)

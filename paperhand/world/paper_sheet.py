@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from paperhand.perception.colours import RGB
+from paperhand.palette import RGB
 from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 
 SHEET_NAME = "paper"

@@ -1,5 +1,15 @@
 """The MuJoCo backend of the dual-arm robot: PD and impedance at 1 kHz, IK, cameras.
 
+Fingertip forces are what each fingertip's force sensor (``dual_arm.ft_sensor``) reads at
+every control step: the MJCF sensor in the sensor's frame, tared once at start, with Gaussian
+noise of ``force_noise_n`` from the robot's seeded generator, rotated to the base frame and
+negated, since MuJoCo reports the force the tip exerts on its parent and the interface wants the
+force on the fingertip from the world. MuJoCo's sensor leaves out contacts with a flex (the
+sheet), so those are added to the reading. Like a real sensor it also feels the tip body's own
+weight and inertia: after the tare, the weight reappears as the fingertip turns (at most twice
+5 g × g, about 0.1 N; docs/origami.md). The exact contact sum stays available as
+:meth:`DualArmRobot.contact_force` for the world's own rules.
+
 Cartesian fingertip targets become joint targets through damped Gauss-Newton IK of the
 finger's own joints; the arm's XYZ sliders follow the hand's active fingertips so that the
 fingers work near their rest posture, unless the arm is held (``hold_wrist``): then moving one
@@ -55,6 +65,7 @@ class DualArmRobot(HandArm):
         after_step: StepHook,
         grip: GripHook,
         decision_period_s: float = 0.01,
+        force_noise_n: float = 0.0,
     ) -> None:
         self.model, self.data = model, data
         self._after_step, self._grip = after_step, grip
@@ -83,6 +94,7 @@ class DualArmRobot(HandArm):
             for f in dual_arm.FINGERTIPS
         }
         self._tip_ids = np.array(list(self._tip_geom.values()))
+        self._tip_index = {g: k for k, g in enumerate(self._tip_ids.tolist())}
         self._tip_site = {
             f: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, dual_arm.tip_site(f))
             for f in dual_arm.FINGERTIPS
@@ -99,6 +111,18 @@ class DualArmRobot(HandArm):
         self._finger_jz: dict[str, np.ndarray] = {}
         self._impedance: dict[str, tuple[ImpedanceSetpoint, PositionImpedance]] = {}
         self._force_buffer = np.zeros(6)
+        self._force_noise_n = force_noise_n
+        self._force_rng = rng.spawn(1)[0]
+        self._ft_adr = np.array([
+            model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR,
+                                               dual_arm.ft_sensor(f))]
+            for f in dual_arm.FINGERTIPS
+        ])[:, None] + np.arange(3)
+        self._ft_site = np.array(
+            [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{f}_ft_site")
+             for f in dual_arm.FINGERTIPS]
+        )
+        self._ft_tare = data.sensordata[self._ft_adr].copy()
         self._forces: dict[str, np.ndarray] = {f: np.zeros(3) for f in dual_arm.FINGERTIPS}
         self.ik_solves = 0
         self._wrist_pending: dict[str, bool] = {}
@@ -182,8 +206,23 @@ class DualArmRobot(HandArm):
         return Pose(self.data.site_xpos[site].copy(), quat)
 
     def fingertip_force(self, fingertip: str) -> np.ndarray:
+        """The fingertip's force sensor at the last control step (N, base frame, on the tip)."""
         self._site(fingertip)
         return self._forces[fingertip].copy()
+
+    def contact_force(self, fingertip: str) -> np.ndarray:
+        """Ground truth for the world's rules: the exact sum of contact forces on the tip (N)."""
+        self._site(fingertip)
+        total, geom = np.zeros(3), self._tip_geom[fingertip]
+        for i in range(self.data.ncon):
+            contact = self.data.contact[i]
+            for side in (0, 1):
+                if int(contact.geom[side]) != geom:
+                    continue
+                mujoco.mj_contactForce(self.model, self.data, i, self._force_buffer)
+                world = contact.frame.reshape(3, 3).T @ self._force_buffer[:3]
+                total += -world if side == 0 else world
+        return total
 
     def set_fingertip_target(self, fingertip: str, position: np.ndarray) -> None:
         self._site(fingertip)
@@ -272,7 +311,7 @@ class DualArmRobot(HandArm):
         for _ in range(steps):
             self._control_step()
             mujoco.mj_step(self.model, self.data)
-            self._measure_forces()
+            self._read_force_sensors()
             self._after_step(self.data)
             if not np.isfinite(self.data.qpos).all() or self.data.warning[
                 mujoco.mjtWarning.mjWARN_BADQACC
@@ -298,21 +337,31 @@ class DualArmRobot(HandArm):
             for joint, value in zip(dual_arm.finger_joint_names(finger), q, strict=True):
                 self.data.ctrl[self._actuator[joint]] = value
 
-    def _measure_forces(self) -> None:
-        for force in self._forces.values():
-            force[:] = 0.0
-        by_geom = {g: f for f, g in self._tip_geom.items()}
-        geoms = self.data.contact.geom[: self.data.ncon]
-        for i in np.flatnonzero(np.isin(geoms, self._tip_ids).any(axis=1)):
-            contact = self.data.contact[i]
-            for side in (0, 1):
-                fingertip = by_geom.get(int(contact.geom[side]))
-                if fingertip is None:
-                    continue
-                mujoco.mj_contactForce(self.model, self.data, i, self._force_buffer)
-                frame = contact.frame.reshape(3, 3)
-                world = frame.T @ self._force_buffer[:3]
-                self._forces[fingertip] += -world if side == 0 else world
+    def _read_force_sensors(self) -> None:
+        reading = self.data.sensordata[self._ft_adr] - self._ft_tare
+        if self._force_noise_n > 0:
+            reading += self._force_rng.normal(0.0, self._force_noise_n, reading.shape)
+        frames = self.data.site_xmat[self._ft_site].reshape(-1, 3, 3)
+        flex = self._flex_contact_forces()
+        for k, force in enumerate(self._forces.values()):
+            force[:] = flex[k] - frames[k] @ reading[k]
+
+    def _flex_contact_forces(self) -> np.ndarray:
+        """Forces on each tip (world frame) from contacts with the sheet, which MuJoCo's force
+        sensor leaves out (``mj_rnePostConstraint`` skips every contact involving a flex)."""
+        forces = np.zeros((len(self._tip_index), 3))
+        ncon = self.data.ncon
+        if ncon == 0:
+            return forces
+        contacts = self.data.contact
+        geoms, flexes = contacts.geom[:ncon], contacts.flex[:ncon]
+        touching = np.isin(geoms, self._tip_ids).any(axis=1) & (flexes >= 0).any(axis=1)
+        for i in np.flatnonzero(touching):
+            side = 0 if int(geoms[i, 0]) in self._tip_index else 1
+            mujoco.mj_contactForce(self.model, self.data, int(i), self._force_buffer)
+            world = contacts.frame[i].reshape(3, 3).T @ self._force_buffer[:3]
+            forces[self._tip_index[int(geoms[i, side])]] += -world if side == 0 else world
+        return forces
 
     def _solve_hand(self, arm: dual_arm.Arm) -> None:
         active = [f.name for f in arm.fingers if f.name in self._targets]
