@@ -14,7 +14,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-TABLE4 = ("corner_error_mm", "corner_error_vision_mm")
+TABLE4 = ("truth.corner_error_mm", "measured.corner_error_vision_mm")
 
 
 def _trial(task: str, seed: int, directory: str, overrides: dict[str, str]) -> dict[str, Any]:
@@ -26,8 +26,9 @@ def _trial(task: str, seed: int, directory: str, overrides: dict[str, str]) -> d
 def _numbers(rows: list[dict[str, Any]]) -> dict[str, list[float]]:
     columns: dict[str, list[float]] = {}
     for row in rows:
-        values = {**row.get("metrics", {}), "sim_time_s": row.get("sim_time_s"),
-                  "wall_time_s": row.get("wall_time_s")}
+        values = {f"{section}.{key}": value for section in ("truth", "measured")
+                  for key, value in row.get(section, {}).items()}
+        values.update(sim_time_s=row.get("sim_time_s"), wall_time_s=row.get("wall_time_s"))
         for key, value in values.items():
             if isinstance(value, bool):
                 value = float(value)
@@ -106,7 +107,8 @@ def run_batch(
                         row = future.result()
                     except Exception as error:  # a crashed worker is an ERROR row, not a crash
                         row = {"task": task, "seed": seed, "status": "ERROR",
-                               "reason": f"worker crashed: {error!r}", "metrics": {}}
+                               "reason": f"worker crashed: {error!r}", "truth": {},
+                               "measured": {}}
                     rows.append(row)
                     sink.write(json.dumps(row) + "\n")
                     sink.flush()

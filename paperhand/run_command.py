@@ -55,8 +55,9 @@ def summary_table(result: dict[str, Any]) -> Table:
     sim, wall = result.get("sim_time_s", 0.0), result.get("wall_time_s", 0.0)
     table.add_row("time", f"{sim:.2f} s simulated in {wall:.2f} s "
                   f"(×{sim / wall if wall else 0:.2f} real time)")
-    for key, value in sorted(result.get("metrics", {}).items()):
-        table.add_row(key, _shown(value))
+    for section in ("truth", "measured"):
+        for key, value in sorted(result.get(section, {}).items()):
+            table.add_row(f"{section}.{key}", _shown(value))
     return table
 
 

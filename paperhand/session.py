@@ -20,10 +20,11 @@ from paperhand.robots.interface import RobotFault
 from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.diagnostics import TaskFileError
-from paperhand.tasks.graph import TaskGraph
+from paperhand.tasks.graph import ConditionIR, TaskGraph
 from paperhand.tasks.load import load_task, shipped_task
 from paperhand.tasks.observer import RunObserver
 from paperhand.tasks.runner import run_tree
+from paperhand.world.base import SimWorld, WorldParamError
 from paperhand.world.catalog import worlds
 
 ObserverFactory = Callable[[Path], Sequence[RunObserver]]
@@ -74,8 +75,39 @@ def write_result(out_dir: Path, result: dict[str, Any]) -> Path:
 
 
 def base_result(task: str, seed: int, status: str, reason: str) -> dict[str, Any]:
+    """``truth``: the simulator's ground truth, for evaluation only (never seen by behaviours);
+    ``measured``: what the robot's own perception and sensors said (the run's signals)."""
     return {"task": task, "status": status, "reason": reason, "seed": seed, "sim_time_s": 0.0,
-            "wall_time_s": 0.0, "metrics": {}}
+            "wall_time_s": 0.0, "truth": {}, "measured": {}}
+
+
+def truth_success(world: SimWorld, conditions: Sequence[ConditionIR]) -> bool | None:
+    """The task's success conditions judged by ground truth (:meth:`SimWorld.truth_check`):
+    ``None`` when there are none, or when one that decides has no ground-truth counterpart."""
+    if not conditions:
+        return None
+    return _all([_judge(world, c) for c in conditions])
+
+
+def _judge(world: SimWorld, condition: ConditionIR) -> bool | None:
+    if condition.kind == "leaf":
+        if condition.spec is None or condition.params is None:
+            return None
+        return world.truth_check(condition.spec.name, condition.params)
+    verdicts = [_judge(world, c) for c in condition.children]
+    if condition.kind == "not":
+        return None if verdicts[0] is None else not verdicts[0]
+    if condition.kind == "any":
+        if True in verdicts:
+            return True
+        return None if None in verdicts else False
+    return _all(verdicts)
+
+
+def _all(verdicts: Sequence[bool | None]) -> bool | None:
+    if False in verdicts:
+        return False
+    return None if None in verdicts else True
 
 
 def run(
@@ -113,7 +145,10 @@ def run(
         outcome = run_tree(tree, context, graph.timeout_s, graph.name, watchers)
         result.update(status=outcome.status, reason=outcome.reason, sim_time_s=outcome.sim_time_s,
                       ticks=outcome.ticks, primitive_durations_s=outcome.durations_s)
-        result["metrics"] = {**context.signals, **_safe_metrics(world)}
+        result["measured"] = dict(context.signals)
+        result["truth"] = _safe_truth(world, graph.success)
+    except WorldParamError as error:
+        result.update(status="INVALID", reason=f"world '{graph.world}': {error}")
     except RobotFault as fault:
         result.update(status="ERROR", reason=f"robot fault while building the world: {fault}")
     except Exception as error:  # a bug, not a user mistake: keep the result and the traceback
@@ -133,8 +168,8 @@ def run(
     return result
 
 
-def _safe_metrics(world: Any) -> dict[str, Any]:
+def _safe_truth(world: SimWorld, success: Sequence[ConditionIR]) -> dict[str, Any]:
     try:
-        return dict(world.metrics())
+        return {"success": truth_success(world, success), **world.metrics()}
     except RobotFault as fault:
-        return {"metrics_error": str(fault)}
+        return {"success": None, "truth_error": str(fault)}

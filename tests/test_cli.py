@@ -124,7 +124,8 @@ def test_run_without_world_or_with_invalid_file(cli, tmp_path, write):
     written = json.loads((tmp_path / "bad" / "result.json").read_text())
     assert written["status"] == "INVALID" and "t_wrk" in written["reason"]
     assert set(written) >= {"task", "status", "reason", "seed", "sim_time_s", "wall_time_s",
-                            "metrics"}
+                            "truth", "measured"}
+    assert "metrics" not in written
 
 
 def test_unknown_task_name():

@@ -16,7 +16,7 @@ OFF_THE_SHEET = np.array([0.15, -0.12])
 
 
 def _world(seed: int = 1, **params):
-    return build(OrigamiParams(cells=4, **params), SheetSpec.square(), seed=seed)
+    return build(OrigamiParams(cells=4, fold=("C", "A"), **params), SheetSpec.square(), seed=seed)
 
 
 def _hover(robot, spot: np.ndarray, height: float, decisions: int) -> None:
@@ -82,7 +82,23 @@ def test_a_free_fingertip_reads_about_zero_after_the_tare():
         # the tip's weight (5 g) reappears where it turned since the tare: at most 2 m g
         assert np.linalg.norm(readings.mean(0), axis=1).max() < 2 * 0.005 * 9.81
         parked = readings[:, dual_arm.FINGERTIPS.index("m1")]
-        assert parked.std(0) == pytest.approx(np.full(3, OrigamiParams().force_noise_n), rel=0.4)
+        assert parked.std(0) == pytest.approx(np.full(3, OrigamiParams.model_fields["force_noise_n"].default), rel=0.4)
+    finally:
+        world.close()
+
+
+def test_a_fingertip_moved_in_free_air_reads_its_own_inertia_while_its_finger_swings():
+    world = _world(force_noise_n=0.0)
+    try:
+        robot = world._robot
+        reading = []
+        for _ in range(300):
+            robot.set_fingertip_target("g1", np.r_[OFF_THE_SHEET, 0.03])
+            robot.advance()
+            reading.append(np.linalg.norm(robot.fingertip_force("g1")))
+        swing, carried = max(reading[:20]), max(reading[100:])
+        assert swing > 1.0  # 5 g at over 200 m/s² while the joints jump to the IK posture
+        assert carried < 2 * 0.005 * 9.81
     finally:
         world.close()
 

@@ -74,7 +74,7 @@ def test_holders_by_the_crease_leave_across_two_edges_away_from_it():
 
 
 def test_a_held_wrist_stays_put_while_its_other_finger_moves():
-    world = build(OrigamiParams(), SheetSpec.square(), seed=1)
+    world = build(OrigamiParams(fold=("C", "A")), SheetSpec.square(), seed=1)
     robot = world.robot
     try:
         sliders = robot.joint_positions("left_arm").copy()
@@ -129,7 +129,7 @@ def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_sti
     node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
     hover = np.r_[0.0, 0.0, 0.005]
     goals = node._pin_spots(geometry, node._on_fold(geometry, node.params.pin_mm) + hover)
-    world = build(OrigamiParams(), SheetSpec.square(), seed=1)
+    world = build(OrigamiParams(fold=("C", "A")), SheetSpec.square(), seed=1)
     robot = world.robot
 
     def reach(goals: dict[str, np.ndarray], seconds: float) -> None:

@@ -29,7 +29,7 @@ def _normal_force_by_partner(world, fingertip: str) -> dict[str, float]:
 
 
 def test_a_pressing_fingertip_puts_its_force_into_the_paper():
-    world = build(OrigamiParams(), SheetSpec.square(), seed=1)
+    world = build(OrigamiParams(fold=("C", "A")), SheetSpec.square(), seed=1)
     robot = world.robot
     try:
         spot = world.point_position("A") * 0.5 + world.point_position("C") * 0.5

@@ -16,7 +16,7 @@ def test_world_is_registered_for_the_dual_arm():
 
 def test_camera_finds_every_marker_within_a_millimetre_and_a_half():
     sheet = SheetSpec.square()
-    world = build(OrigamiParams(), sheet, seed=3)
+    world = build(OrigamiParams(fold=("C", "A")), sheet, seed=3)
     try:
         assert abs(world.yaw) <= np.radians(5) and np.abs(world.offset).max() <= 0.010
         seen = CornerTracker(sheet.markers).update(world.robot.camera_frame("overhead"))

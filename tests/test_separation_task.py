@@ -23,7 +23,10 @@ def test_task_compiles(task):
 def test_one_card_separated_singly_by_the_yaml_routine():
     result = run(TASKS[0], seed=3, overrides={"sheets": "1"})
     assert result["status"] == "SUCCESS", result["reason"]
-    metrics = result["metrics"]
-    assert metrics["sheets_separated"] == 1
-    assert metrics["double_feeds"] == 0
-    assert metrics["feed_ops"] >= 3
+    truth, measured = result["truth"], result["measured"]
+    assert truth["success"] is True
+    assert truth["sheets_separated"] == 1
+    assert truth["double_feeds"] == 0
+    assert measured["feed_ops"] >= 3
+    assert measured["sheets_seen_separated"] == 1
+    assert "sheets_separated" not in measured and "feed_ops" not in truth

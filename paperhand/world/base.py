@@ -2,18 +2,18 @@
 
 A world builds a MuJoCo scene for a task and a robot backend that implements
 :class:`~paperhand.robots.interface.HandArm` over it. Ground truth leaves the world only
-through :meth:`SimWorld.metrics`, which the runner writes to ``result.json`` and behaviours
-never see.
+through :meth:`SimWorld.metrics` and :meth:`SimWorld.truth_check`, which the runner writes to
+``result.json`` under ``truth`` and behaviours never see.
 """
 
 from __future__ import annotations
 
 import abc
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 from typing import Any
 
-from paperhand.params import Params
+from paperhand.params import Params, point_fields
 from paperhand.robots.interface import HandArm
 from paperhand.sheet import SheetSpec
 
@@ -28,6 +28,12 @@ class SimWorld(abc.ABC):
     @abc.abstractmethod
     def metrics(self) -> dict[str, Any]:
         """Ground-truth measurements for evaluation (JSON-serialisable)."""
+
+    def truth_check(self, condition: str, params: Params) -> bool | None:
+        """Whether the task condition ``condition`` (its YAML name, e.g. ``coincide``) with
+        ``params`` holds by ground truth now; ``None`` where the world has no ground-truth
+        counterpart of that condition."""
+        return None
 
     def close(self) -> None:
         """Release renderers and other resources."""
@@ -47,6 +53,21 @@ class WorldSpec:
     params: type[Params]
     summary: str
     build: Callable[[Any, SheetSpec, int], SimWorld]
+
+
+class WorldParamError(ValueError):
+    """World parameters that cannot work with this task (e.g. a point the sheet lacks)."""
+
+
+def check_points(params: Params, points: Collection[str]) -> None:
+    """Refuse world parameters that name points outside ``points``."""
+    for field, names in point_fields(params):
+        for name in names:
+            if name not in points:
+                raise WorldParamError(
+                    f"world parameter {field!r} names point {name!r}, which the sheet does not "
+                    f"have; the sheet's points: {', '.join(sorted(points))}"
+                )
 
 
 WORLDS: dict[str, WorldSpec] = {}

@@ -242,6 +242,12 @@ class CardStackWorld(SimWorld):
         out["wall_rendering_s"] = round(self._robot.wall_s["rendering"], 3)
         return out
 
+    def truth_check(self, condition: str, params: Params) -> bool | None:
+        if condition != "sheets_separated":
+            return None
+        singles = self.truth.metrics(self.data)["sheets_separated"]
+        return bool(singles >= params.model_dump()["at_least"])
+
     def close(self) -> None:
         self._robot.close()
 

@@ -7,6 +7,7 @@ world only through :meth:`OrigamiWorld.metrics`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import mujoco
@@ -18,7 +19,7 @@ from paperhand.robots import dual_arm
 from paperhand.robots.interface import HandArm, RobotFault
 from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
 from paperhand.sheet import SheetSpec
-from paperhand.world.base import SimWorld, WorldSpec, register_world
+from paperhand.world.base import SimWorld, WorldParamError, WorldSpec, check_points, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
@@ -59,11 +60,20 @@ class OrigamiParams(Params):
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
-    fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
+    fold: tuple[str, str] = Field(
+        description="the point the evaluated fold brings and the point it brings it onto, e.g. "
+        "[C, A]: ground truth reports their distance, the crease against their perpendicular "
+        "bisector, and drift on the side of the onto point",
+        json_schema_extra={"kind": "points"},
+    )
 
 
 class OrigamiWorld(SimWorld):
     def __init__(self, params: OrigamiParams, sheet: SheetSpec, seed: int) -> None:
+        check_points(params, sheet.points)
+        if params.fold[0] == params.fold[1]:
+            raise WorldParamError(f"world parameter 'fold' names {params.fold[0]!r} twice; "
+                                  "name the point folded and the point it lands on")
         self.params, self.sheet = params, sheet
         rng = np.random.default_rng(seed)
         jitter = params.position_jitter_mm / 1000.0
@@ -150,6 +160,8 @@ class OrigamiWorld(SimWorld):
         creased = self.crease.creased_edges()
         line = self._crease_line_edges(bring, onto)
         on_line = [e for e in creased if e in line]
+        off_line = self._distance_from_fold_line(creased)
+        fixed = self._signed_rest_distance() < -1e-4
         return {
             "fold": f"{bring}->{onto}",
             "corner_error_mm": float(np.linalg.norm(p[:2] - q[:2]) * 1000),
@@ -159,13 +171,32 @@ class OrigamiWorld(SimWorld):
             "crease_on_line_fraction": len(on_line) / len(line) if line else 0.0,
             "stray_creased_edges": len(creased) - len(on_line),
             "crease_formed": bool(line) and len(on_line) >= 0.8 * len(line),
+            "crease_line_error_mm": float(off_line.mean() * 1000) if off_line.size else None,
+            "crease_line_error_max_mm": float(off_line.max() * 1000) if off_line.size else None,
             "sheet_drift_mm": float(
-                np.linalg.norm(x[:, :2].mean(0) - self.start_positions[:, :2].mean(0)) * 1000
+                np.linalg.norm(x[fixed] - self.start_positions[fixed], axis=1).mean() * 1000
             ),
             "sheet_yaw_deg": float(np.degrees(self.yaw)),
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
         }
+
+    def truth_check(self, condition: str, params: Params) -> bool | None:
+        if condition != "coincide":
+            return None
+        given = params.model_dump()
+        first, second = given["points"]
+        gap = self.point_position(first) - self.point_position(second)
+        if given["in_plane"]:
+            gap = gap[:2]
+        return bool(np.linalg.norm(gap) * 1000 <= given["within_mm"])
+
+    def _signed_rest_distance(self) -> np.ndarray:
+        """Each vertex's rest distance (m) from the fold's ideal line, positive on the side of
+        the point folded, negative on the side that should stay put."""
+        p, q = (self.sheet.point(n) for n in self.params.fold)
+        normal = (p - q) / np.linalg.norm(p - q)
+        return (self.rest_points[:, :2] - (p + q) / 2) @ normal
 
     def _crease_line_edges(self, bring: str, onto: str) -> set[int]:
         p, q = self.sheet.point(bring), self.sheet.point(onto)
@@ -174,6 +205,13 @@ class OrigamiWorld(SimWorld):
         on = np.abs((rest - mid) @ normal) < 1e-4
         edges = self.crease.edges
         return {int(i) for i in self.crease.interior if on[edges[i, 0]] and on[edges[i, 1]]}
+
+    def _distance_from_fold_line(self, edges: Sequence[int]) -> np.ndarray:
+        """Rest-frame distance (m) of each edge's midpoint from the ideal fold line."""
+        if not len(edges):
+            return np.zeros(0)
+        ends = self.crease.edges[np.asarray(edges)]
+        return np.abs(self._signed_rest_distance()[ends].mean(axis=1))
 
     def close(self) -> None:
         self._robot.close()

@@ -55,4 +55,6 @@ steps:
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
+success:
+  - {sheets_separated: {at_least: "${sheets}"}}
 timeout_s: "${timeout_s}"
