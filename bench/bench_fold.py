@@ -15,8 +15,8 @@ from collections.abc import Callable
 from typing import Any
 
 import paperhand.perception.corners as corners
+from paperhand.robots import origami_robot
 from paperhand.session import run
-from paperhand.world import origami_robot
 
 SPENT: dict[str, float] = defaultdict(float)
 
