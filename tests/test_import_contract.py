@@ -104,3 +104,21 @@ def test_robot_backends_live_with_the_robots() -> None:
     backends = [m for m in MODULES if _within(m, "paperhand.world")
                 and "HandArm)" in MODULES[m].read_text()]
     assert not backends, f"a HandArm backend among the worlds: {backends}"
+
+
+def test_behaviours_use_nothing_of_the_robot_but_the_interface():
+    from paperhand.robots.interface import HandArm
+
+    interface = {n for n in dir(HandArm) if not n.startswith("_")}
+    reached = set()
+    for module, path in MODULES.items():
+        if not _within(module, "paperhand.behaviours"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.Attribute):
+                continue
+            owner = node.value
+            name = owner.attr if isinstance(owner, ast.Attribute) else getattr(owner, "id", "")
+            if name == "robot" and node.attr not in interface:
+                reached.add(f"{module}: robot.{node.attr}")
+    assert not reached, sorted(reached)
