@@ -298,7 +298,7 @@ def test_folding_a_point_onto_itself_is_refused_with_the_call_site(write, load):
         schema: paperhand/task@1
         name: same
         robot: dual-arm
-        world: {name: origami-table}
+        world: {name: origami-table, with: {fold: [C, A]}}
         sheet:
           size_mm: [150, 150]
           points: {A: [0, 0], B: [150, 0], C: [150, 150], D: [0, 150], Z: [150, 150]}
