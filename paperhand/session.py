@@ -117,7 +117,9 @@ def run(
     overrides: Mapping[str, str] | None = None,
     observers: ObserverFactory | None = None,
 ) -> dict[str, Any]:
-    """Run ``task`` once; returns the result and writes it to ``out_dir/result.json``."""
+    """Run ``task`` once; returns the result and writes it to ``out_dir/result.json``.
+
+    Behaviours get the world's robot through :class:`InterfaceOnly`, never the backend."""
     wall_start = time.perf_counter()
     try:
         graph = load(task, overrides)

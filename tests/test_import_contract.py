@@ -17,11 +17,14 @@ import paperhand
 
 ROOT = Path(paperhand.__file__).parent
 
+ABOVE_ROBOTS = ("paperhand.world", "paperhand.perception", "paperhand.behaviours",
+                "paperhand.tasks")
 FORBIDDEN = {
-    "paperhand.behaviours": "paperhand.world",
-    "paperhand.perception": "paperhand.world",
-    "paperhand.tasks": "paperhand.world",
-    "paperhand.world": "paperhand.perception",
+    "paperhand.behaviours": ("paperhand.world",),
+    "paperhand.perception": ("paperhand.world", "paperhand.behaviours", "paperhand.tasks"),
+    "paperhand.tasks": ("paperhand.world",),
+    "paperhand.world": ("paperhand.perception", "paperhand.behaviours", "paperhand.tasks"),
+    "paperhand.robots": ABOVE_ROBOTS,
 }
 
 
@@ -80,9 +83,9 @@ def import_chain(start: str, room: str) -> list[str] | None:
     return None
 
 
-@pytest.mark.parametrize("room", sorted(FORBIDDEN))
-def test_room_does_not_import_what_it_must_not(room: str) -> None:
-    banned = FORBIDDEN[room]
+@pytest.mark.parametrize(("room", "banned"),
+                         [(room, banned) for room, rooms in FORBIDDEN.items() for banned in rooms])
+def test_room_does_not_import_what_it_must_not(room: str, banned: str) -> None:
     broken = {}
     for module in sorted(m for m in MODULES if _within(m, room)):
         chain = import_chain(module, banned)
