@@ -66,7 +66,7 @@ def check_points(params: Params, points: Collection[str]) -> None:
             if name not in points:
                 raise WorldParamError(
                     f"world parameter {field!r} names point {name!r}, which the sheet does not "
-                    f"have; the sheet's points: {', '.join(sorted(points))}"
+                    f"have; name one of the sheet's points: {', '.join(sorted(points))}"
                 )
 
 
