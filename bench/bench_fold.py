@@ -45,7 +45,7 @@ if split:
     import paperhand.perception.corners as corners
     from paperhand.robots.interface import HandArm
     robot_module = None
-    for name in ("paperhand.robots.dual_arm_mujoco", "paperhand.world.origami_robot"):
+    for name in ("paperhand.robots.origami_robot", "paperhand.world.origami_robot"):
         try:
             robot_module = __import__(name, fromlist=["DualArmRobot"])
             break

@@ -7,9 +7,14 @@ import pytest
 from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease import CreaseModel, CreaseRule
-from paperhand.world.paper_sheet import sheet_assets, sheet_body, union_jack
+from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.sheet_mesh import lattice
 
-SIDE_M, CELLS = 0.08, 8
+SIDE_M, SPACING_M = 0.08, 0.01
+MESH = lattice((SIDE_M, SIDE_M), SPACING_M)
+ROWS = np.unique(MESH.points[:, 1])
+FOLD_Y = float(ROWS[len(ROWS) // 2])
+"""The test folds the sheet along a row of its mesh, nearest its middle."""
 PRESS_KG = 0.3
 """The finger presses with its weight, about 3 N; it touches only the paper, so that all of
 its weight goes through the fold."""
@@ -28,12 +33,12 @@ def _scene(
       cone="elliptic" impratio="10"/>
       <asset>{sheet_assets(sheet)}</asset><worldbody>
       <geom name="table" type="plane" size="0.2 0.2 0.01" priority="1" {stiff}/>
-      <body name="finger" pos="{SIDE_M / 2 - from_fold_m} {SIDE_M / 2} {finger_z}"
+      <body name="finger" pos="{SIDE_M / 2} {FOLD_Y - from_fold_m} {finger_z}"
         gravcomp="{gravcomp}">
         <joint type="slide" axis="0 0 1"/>
         <geom name="tip" type="sphere" size="0.006" mass="{mass_kg}" contype="2" conaffinity="2"
           priority="2" {stiff}/></body>
-      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, CELLS)}
+      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, MESH)}
       </worldbody></mujoco>"""
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
@@ -42,18 +47,17 @@ def _scene(
 
 
 def _fold_in_half(data: mujoco.MjData) -> None:
-    """Test set-up only: place the right half folded over the left one, 1 mm above it."""
-    rest, _ = union_jack(CELLS, (SIDE_M, SIDE_M))
+    """Test set-up only: place the far part folded over the near one, 1 mm above it."""
+    rest = MESH.points
     folded = rest.copy()
-    right = rest[:, 0] > SIDE_M / 2 + 1e-9
-    folded[right, 0] = SIDE_M - rest[right, 0]
-    folded[right, 2] = 0.001
+    far = rest[:, 1] > FOLD_Y + 1e-9
+    folded[far, 1] = 2 * FOLD_Y - rest[far, 1]
+    folded[far, 2] = 0.001
     data.qpos[1 : 1 + rest.size] = (folded - rest).ravel()
 
 
 def _midline_edges(crease: CreaseModel) -> set[int]:
-    rest, _ = union_jack(CELLS, (SIDE_M, SIDE_M))
-    on = np.abs(rest[:, 0] - SIDE_M / 2) < 1e-9
+    on = np.abs(MESH.points[:, 1] - FOLD_Y) < 1e-9
     return {int(e) for e in crease.interior if on[crease.edges[e]].all()}
 
 

@@ -18,12 +18,12 @@ from pydantic import Field, model_validator
 
 from paperhand.params import Params
 from paperhand.robots import senoo_hand
+from paperhand.robots.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 from paperhand.robots.pd import PDGains
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
 from paperhand.world.card_stack_scene import CameraRig, Follower, StackGeometry, scene_xml
 from paperhand.world.card_stack_truth import StackTruth
-from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 
 FEED_CONTACT_D, FEED_CONTACT_N = 0.061671, -0.035583
 """Centre of the feed fingertip at its Table 1 stroke boundary (the pressing extreme), in the
@@ -241,6 +241,12 @@ class CardStackWorld(SimWorld):
         out["wall_physics_s"] = round(self._robot.wall_s["physics"], 3)
         out["wall_rendering_s"] = round(self._robot.wall_s["rendering"], 3)
         return out
+
+    def truth_check(self, condition: str, params: Params) -> bool | None:
+        if condition != "sheets_separated":
+            return None
+        singles = self.truth.metrics(self.data)["sheets_separated"]
+        return bool(singles >= params.model_dump()["at_least"])
 
     def close(self) -> None:
         self._robot.close()

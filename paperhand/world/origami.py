@@ -16,11 +16,11 @@ from pydantic import Field
 from paperhand.params import Params
 from paperhand.robots import dual_arm
 from paperhand.robots.interface import HandArm, RobotFault
+from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
 from paperhand.sheet import SheetSpec
-from paperhand.world.base import SimWorld, WorldSpec, register_world
+from paperhand.world.base import SimWorld, WorldParamError, WorldSpec, check_points, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
 from paperhand.world.fold_truth import FoldLine, crease_report, fixed_part_drift_mm
-from paperhand.world.origami_robot import CameraSpec, DualArmRobot
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
     PaperMaterial,
@@ -42,6 +42,10 @@ class OrigamiParams(Params):
     table_friction: tuple[float, float] = Field((0.35, 0.45), description="table μ range")
     rgb_noise: float = Field(2.0, ge=0, description="camera RGB noise σ (0-255)")
     depth_noise_mm: float = Field(0.5, ge=0, description="depth noise σ")
+    force_noise_n: float = Field(
+        1 / 160, ge=0, description="fingertip force sensor noise σ (N): the resolution of an "
+        "ATI Nano17 (SI-25-0.25), a 17 mm 6-axis F/T sensor of fingertip size"
+    )
     camera_size_px: tuple[int, int] = Field((400, 300), description="width, height")
     mesh_spacing_mm: float = Field(
         10.0, ge=4, le=25, description="vertex spacing of the sheet's lattice mesh"
@@ -61,11 +65,20 @@ class OrigamiParams(Params):
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
-    fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
+    fold: tuple[str, str] = Field(
+        description="the point the evaluated fold brings and the point it brings it onto, e.g. "
+        "[C, A]: ground truth reports their distance, the crease against their perpendicular "
+        "bisector, and drift on the side of the onto point",
+        json_schema_extra={"kind": "points"},
+    )
 
 
 class OrigamiWorld(SimWorld):
     def __init__(self, params: OrigamiParams, sheet: SheetSpec, seed: int) -> None:
+        check_points(params, sheet.points)
+        if params.fold[0] == params.fold[1]:
+            raise WorldParamError(f"world parameter 'fold' names {params.fold[0]!r} twice; "
+                                  "name the point folded and the point it lands on")
         self.params, self.sheet = params, sheet
         rng = np.random.default_rng(seed)
         jitter = params.position_jitter_mm / 1000.0
@@ -104,7 +117,7 @@ class OrigamiWorld(SimWorld):
         camera = CameraSpec(CAMERA, w, h, params.depth_noise_mm / 1000.0, params.rgb_noise)
         self._robot = DualArmRobot(
             self.model, self.data, [camera], np.random.default_rng(seed + 7919),
-            after_step=self._after_step, grip=self._grip,
+            after_step=self._after_step, grip=self._grip, force_noise_n=params.force_noise_n,
         )
         self.pinch = PinchModel(
             self.model,
@@ -164,6 +177,16 @@ class OrigamiWorld(SimWorld):
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
         }
+
+    def truth_check(self, condition: str, params: Params) -> bool | None:
+        if condition != "coincide":
+            return None
+        given = params.model_dump()
+        first, second = given["points"]
+        gap = self.point_position(first) - self.point_position(second)
+        if given["in_plane"]:
+            gap = gap[:2]
+        return bool(np.linalg.norm(gap) * 1000 <= given["within_mm"])
 
     def close(self) -> None:
         self._robot.close()
