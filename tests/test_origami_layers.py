@@ -7,7 +7,7 @@ import pytest
 
 from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
-from paperhand.world.origami import OrigamiParams
+from paperhand.world.origami import OrigamiParams, build
 from paperhand.world.paper_sheet import PaperMaterial, sheet_assets, sheet_body
 from paperhand.world.sheet_mesh import lattice
 
@@ -70,3 +70,20 @@ def test_pressed_layers_keep_their_order_and_spacing(layers, force_n):
                 f"{x[i, :2] * 1000} mm (two radii: {2 * MATERIAL.radius_m * 1000:.1f} mm)"
             )
     assert pairs >= 20 * (layers - 1)
+
+
+def test_paper_contacts_are_as_stiff_as_declared():
+    """MuJoCo softens any solref under two timesteps unless refsafe is off; a 2 ms step with
+    refsafe on turned the 0.002 s contacts into 0.004 s ones and the fold failed. Every contact
+    row's damping B = 2 / (dmax · timeconst) must show the declared 0.002 s."""
+    world = build(OrigamiParams(fold=("C", "A")), SheetSpec.square(), seed=1)
+    try:
+        data = world.data
+        mujoco.mj_forward(world.model, data)
+        rows = data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_CONTACT_ELLIPTIC
+        assert rows.sum() > 100  # the sheet lies on the table
+        dmax = 0.99999
+        timeconst = 2.0 / (dmax * data.efc_KBIP[: data.nefc][rows, 1])
+        assert np.allclose(timeconst, 0.002, rtol=0.01), np.unique(timeconst.round(5))
+    finally:
+        world.close()
