@@ -54,8 +54,7 @@ def test_wrong_type_names_expected_and_found(write, load):
         """)
     message = only(load, path)
     assert message.startswith(f"{path}:12:19: error: parameters of 't_work': duration_s:")
-    assert "valid number" in message
-    assert "found:    '2 s'" in message
+    assert "expected a number, found the text '2 s'" in message
 
 
 def test_missing_required_parameter(write, load):
@@ -309,5 +308,7 @@ def test_folding_a_point_onto_itself_is_refused_with_the_call_site(write, load):
         """
     path = write(text, header=False)
     found = errors_of(load, path)
-    assert found and all("C and Z are the same point of the sheet" in e for e in found)
-    assert all(f"in macro 'valley_fold' called at {path}:10:9" in e for e in found)
+    assert len(found) == 1, found
+    assert found[0].startswith(f"{path}:10:9: error: ")
+    assert "C and Z are the same point of the sheet" in found[0]
+    assert "raised in macro 'valley_fold' at " in found[0] and "folds.yaml:" in found[0]

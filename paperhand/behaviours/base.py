@@ -33,6 +33,8 @@ class Node(py_trees.behaviour.Behaviour, Generic[P]):
     """A behaviour with typed parameters and a run context."""
 
     robots: tuple[str, ...] = ()
+    implemented: bool = True
+    """False while only the parameters exist: validation refuses a task that uses it."""
 
     def __init__(self, name: str, params: P) -> None:
         super().__init__(name=name)

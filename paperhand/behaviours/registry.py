@@ -9,37 +9,17 @@ in ``json_schema_extra={"unit": ...}``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 import py_trees
-from pydantic import AfterValidator, ValidationInfo
-from pydantic_core import PydanticCustomError
 
-from paperhand.names import did_you_mean
-from paperhand.params import Params
+from paperhand.params import ColourName, MarkedPoint, Params, PointName
 
+__all__ = ["ColourName", "MarkedPoint", "NodeSpec", "Params", "PointName", "condition", "primitive",
+           "specs"]
 
-def _check_name(kind: str, context_key: str) -> Callable[[str, ValidationInfo], str]:
-    def check(value: str, info: ValidationInfo) -> str:
-        known = (info.context or {}).get(context_key)
-        if known is not None and value not in known:
-            raise PydanticCustomError(
-                f"unknown_{kind}",
-                "unknown {kind} '{value}'; {hint}",
-                {"kind": kind, "value": value, "hint": did_you_mean(value, known)},
-            )
-        return value
-
-    return check
-
-
-PointName = Annotated[str, AfterValidator(_check_name("point", "points"))]
-"""A field naming a point of the sheet; checked against the task's sheet at validation."""
-
-ColourName = Annotated[str, AfterValidator(_check_name("colour", "colours"))]
-"""A field naming a marker colour; checked against the perception palette at validation."""
 
 Kind = Literal["primitive", "condition"]
 
@@ -54,6 +34,17 @@ class NodeSpec:
     robots: tuple[str, ...] = ()
     primary: str | None = None
     label: Callable[[Any], str] | None = None
+
+    @property
+    def implemented(self) -> bool:
+        """False for a behaviour that is declared (its parameters are known) but not written yet."""
+        return bool(getattr(self.behaviour, "implemented", True))
+
+    def implemented_on(self, robots: Collection[str]) -> list[str]:
+        """The robots among ``robots`` on which this behaviour runs."""
+        if not self.implemented:
+            return []
+        return [r for r in robots if not self.robots or r in self.robots]
 
     def display_name(self, params: Params) -> str:
         """``valley_fold[C→A]``-style names so that tree views read like the diagram."""

@@ -113,8 +113,10 @@ class ConditionParser:
 
 
 def runs_on(spec: NodeSpec, robot: str, mark: Mark, report: Report) -> bool:
-    """Whether ``spec`` runs on ``robot``; reports the mismatch when it does not."""
-    if not spec.robots or robot in spec.robots:
+    """Whether ``spec`` runs on ``robot``; reports the mismatch when it does not.
+
+    An empty ``robot`` (a library, or a task whose robot is missing) runs anything."""
+    if not robot or not spec.robots or robot in spec.robots:
         return True
     report(Diagnostic(mark, f"{spec.kind} '{spec.name}' runs on {', '.join(spec.robots)}, "
                       f"not on this task's robot '{robot}'",

@@ -7,7 +7,8 @@ Recursion is an error that shows the cycle.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import re
+from collections.abc import Callable, Collection
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -22,13 +23,14 @@ from paperhand.tasks.schema import (
     ParallelNode,
     SelectorNode,
 )
-from paperhand.tasks.substitute import Bound, new_map, substitute
+from paperhand.tasks.substitute import Bound, Free, new_map, substitute
 from paperhand.tasks.typed_values import type_error
 from paperhand.tasks.validation import validate
 
 Report = Callable[[Diagnostic], None]
 _FORM_LIST = ", ".join(NODE_FORMS)
 _DECORATIONS = ("name", "expect", "retry", "timeout_s", "fallback")
+_CALLED = re.compile(r"^(parameters of|condition) '[^']+': ")
 
 
 @dataclass(frozen=True)
@@ -50,8 +52,8 @@ class Scope:
 
 class NodeExpander:
     def __init__(
-        self, catalog: Catalog, robot: str, macros: dict[str, Macro], points: dict[str, Any],
-        context: dict[str, Any], report: Report,
+        self, catalog: Catalog, robot: str, macros: dict[str, Macro],
+        points: Collection[str] | None, context: dict[str, Any], report: Report,
     ):
         self.catalog = catalog
         self.robot = robot
@@ -59,6 +61,7 @@ class NodeExpander:
         self.points = points
         self.context = context
         self.report = report
+        self.includes_failed = False
         self.conditions = ConditionParser(catalog, robot, context, lambda d: self.report(d))
 
     def nodes(self, raw: Any, mark: Mark, scope: Scope, *, single_ok: bool = False) -> list[NodeIR]:
@@ -146,6 +149,8 @@ class NodeExpander:
             return self._call(self.macros[name], args, args_mark, name_mark, scope)
         spec = self.catalog.nodes.get(name)
         if spec is None:
+            if self.includes_failed:
+                return None  # the macro may be in the include that could not be read
             choices = [*self.macros, *(n for n, s in self.catalog.nodes.items()
                                         if s.kind == "primitive")]
             self.report(Diagnostic(name_mark, f"unknown primitive or macro '{name}'",
@@ -157,6 +162,12 @@ class NodeExpander:
                                    hint=f"check it with `- check: {name}` or use it in expect:"))
             return None
         if not runs_on(spec, self.robot, name_mark, self.report):
+            return None
+        if self.robot and not spec.implemented:
+            self.report(Diagnostic(
+                name_mark, f"primitive '{name}' is not implemented on robot '{self.robot}' yet",
+                expected="primitives that `paperhand primitives` lists as implemented",
+                hint="remove the step, or replace it by implemented primitives"))
             return None
         params = validate(spec.params, args, f"parameters of '{name}'", self.report,
                           self.context, mark=args_mark)
@@ -186,11 +197,23 @@ class NodeExpander:
             str(bindings[n].value) for n in list(macro.model.params)[:2])
         title = f"{macro.name}[{label}]" if label else macro.name
         outer = self.report
+        seen: set[str] = set()
 
         def from_call(diagnostic: Diagnostic) -> None:
-            where = f"in macro '{macro.name}' called at {name_mark}"
-            outer(replace(diagnostic, hint=f"{diagnostic.hint}; {where}" if diagnostic.hint
-                          else where))
+            """A problem in another file's macro body is the call's: show it at the call,
+            with the body's line as context, once per call."""
+            if diagnostic.mark.file == name_mark.file:
+                where = f"in macro '{macro.name}' called at {name_mark}"
+                outer(replace(diagnostic, hint=f"{diagnostic.hint}; {where}" if diagnostic.hint
+                              else where))
+                return
+            cause = _CALLED.sub("", diagnostic.message)
+            if cause in seen:
+                return
+            seen.add(cause)
+            where = f"raised in macro '{macro.name}' at {diagnostic.mark}"
+            outer(replace(diagnostic, mark=name_mark,
+                          hint=f"{diagnostic.hint}; {where}" if diagnostic.hint else where))
 
         self.report = from_call
         try:
@@ -200,6 +223,16 @@ class NodeExpander:
         if not children:
             return None
         return NodeIR("sequence", scope.named(title) if scope.prefix else title, name_mark, children)
+
+    def check_macro(self, macro: Macro) -> None:
+        """Check a macro's body on its own, each parameter standing for any value of its type
+        (its default where it has one): how a library is validated without a task."""
+        bindings = {name: Bound(decl.default if decl.default is not None else
+                                Free(name, decl.type), macro.mark)
+                    for name, decl in macro.model.params.items()}
+        body, _ = substitute(macro.raw["steps"], bindings,
+                             macro.raw.value_marks.get("steps", macro.mark), self.report)
+        self.nodes(body, macro.mark, Scope((macro.name,), macro.name))
 
     def _bind(self, macro: Macro, args: Any, mark: Mark) -> dict[str, Bound] | None:
         ok = True

@@ -1,5 +1,7 @@
 """``paperhand validate`` on any file: a task is loaded in full; a library file of macros is
-checked for its shape and includes (its macros are fully checked where a task calls them)."""
+checked as thoroughly: every macro body is expanded with its parameters standing for any value
+of their declared types, so primitives, parameters, types, placeholders and composites are
+checked with positions in the library file."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ from pathlib import Path
 
 from paperhand.tasks.catalog import Catalog
 from paperhand.tasks.diagnostics import Diagnostic, Mark, TaskFileError
+from paperhand.tasks.expand import Macro, NodeExpander
 from paperhand.tasks.load import (
     LIBRARY_DIR,
     LIBRARY_PREFIX,
@@ -35,10 +38,18 @@ def validate_file(path: Path, catalog: Catalog | None = None) -> str:
     if isinstance(doc, YMap) and doc.get("schema") == LIBRARY_SCHEMA:
         problems: list[Diagnostic] = []
         validate(LibraryModel, doc, "the library", problems.append, mark=Mark(str(path), 1, 1))
-        macros: dict = {}
-        collect_macros(doc, str(path), macros, problems.append)
-        collect_includes(doc, str(path), macros, problems.append, [str(path.resolve())])
+        own: dict[str, Macro] = {}
+        collect_macros(doc, str(path), own, problems.append)
+        macros = dict(own)
+        included = collect_includes(doc, str(path), macros, problems.append,
+                                    [str(path.resolve())])
         check_shadowing(macros, catalog, problems.append)
+        context = {"points": None, "colours": catalog.colours or None, "sheet": None,
+                   "markers": None}
+        expander = NodeExpander(catalog, "", macros, None, context, problems.append)
+        expander.includes_failed = not included
+        for macro in own.values():
+            expander.check_macro(macro)
         if problems:
             raise TaskFileError(problems)
         return "library"

@@ -30,8 +30,8 @@ from paperhand.tasks.schema import (
     TaskModel,
 )
 from paperhand.tasks.source import YMap, load_file
-from paperhand.tasks.substitute import Bound, substitute
-from paperhand.tasks.typed_values import parse_override, type_error
+from paperhand.tasks.substitute import Bound, Free, substitute
+from paperhand.tasks.typed_values import a, parse_override, type_error
 from paperhand.tasks.validation import validate
 
 LIBRARY_DIR = Path(__file__).parent / "library"
@@ -84,15 +84,17 @@ def _load(path: str, catalog: Catalog, overrides: dict[str, str], report: _Colle
     if robot and robot not in catalog.robots:
         report(Diagnostic(doc.value_marks["robot"], f"unknown robot '{robot}'",
                           hint=did_you_mean(robot, catalog.robots)))
+        robot = ""
     sheet = _sheet(doc, catalog, report)
     context = {"points": set(sheet.points) if sheet else None, "colours": catalog.colours or None,
-               "sheet": sheet}
+               "sheet": sheet, "markers": set(sheet.markers) if sheet else None}
     world_params = _world(doc, catalog, robot, context, report)
     macros: dict[str, Macro] = {}
     collect_macros(doc, path, macros, report)
-    collect_includes(doc, path, macros, report, [os.path.abspath(path)])
+    included = collect_includes(doc, path, macros, report, [os.path.abspath(path)])
     check_shadowing(macros, catalog, report)
-    expander = NodeExpander(catalog, robot, macros, context["points"] or {}, context, report)
+    expander = NodeExpander(catalog, robot, macros, context["points"], context, report)
+    expander.includes_failed = not included
     steps = expander.nodes(doc.get("steps", []), doc.value_marks.get("steps", top), Scope())
     success = expander.conditions_list(doc.get("success", []), doc.value_marks.get("success", top))
     if model is None or sheet is None or world_params is None:
@@ -130,7 +132,10 @@ def _task_params(doc: YMap, overrides: dict[str, str], report: _Collector) -> di
             continue
         problem = type_error(decl.type, value, _point_names(doc), frozenset())
         if problem and decl.type != "point":
-            report(Diagnostic(mark, f"task parameter '{name}': {problem}"))
+            source = f"--set {name}={overrides[name]}" if name in overrides else "its default"
+            report(Diagnostic(mark, f"task parameter '{name}' ({source}): {problem}",
+                              hint=f"give {name} {a(decl.type)}"))
+            bindings[name] = Bound(Free(name, decl.type), mark)  # one error, not one per use
             continue
         bindings[name] = Bound(value, mark)
     return bindings
@@ -218,7 +223,27 @@ def collect_macros(doc: YMap, path: str, macros: dict[str, Macro], report: _Coll
         model = validate(MacroModel, body, f"macro '{name}'", report,
                          mark=raw.value_marks.get(name, mark))
         if model is not None:
-            macros[name] = Macro(name, model, body, mark)
+            macros[name] = Macro(name, _checked_defaults(name, model, body, report), body, mark)
+
+
+def _checked_defaults(name: str, model: MacroModel, body: YMap, report: _Collector,
+                      ) -> MacroModel:
+    """``model`` with each default of the wrong type reported and replaced by a
+    :class:`Free` stand-in, so that it is reported once, not at every call."""
+    params = body.get("params") or {}
+    fixed = dict(model.params)
+    for param, decl in model.params.items():
+        if decl.default is None:
+            continue
+        problem = type_error(decl.type, decl.default, None, frozenset())
+        if problem:
+            fixed[param] = decl.model_copy(update={"default": Free(param, decl.type)})
+            entry = params.get(param)
+            where = entry.value_marks.get("default", entry.mark) if isinstance(entry, YMap) \
+                else params.value_marks.get(param, body.mark)
+            report(Diagnostic(where, f"default of parameter '{param}' of macro '{name}': {problem}",
+                              hint=f"give `default:` {a(decl.type)}, or remove it"))
+    return model.model_copy(update={"params": fixed})
 
 
 def check_shadowing(macros: dict[str, Macro], catalog: Catalog, report: _Collector) -> None:
@@ -237,36 +262,51 @@ def _resolve_include(entry: str, including: str) -> Path:
 
 
 def collect_includes(doc: YMap, path: str, macros: dict[str, Macro], report: _Collector,
-              chain: list[str]) -> None:
+                     chain: list[str]) -> bool:
+    """Add the macros of every included file; False when one of them could not be read."""
     raw = doc.get("include")
     if not isinstance(raw, list):
-        return
-    for i, entry in enumerate(raw):
-        mark = raw.item_marks[i]
-        if not isinstance(entry, str):
-            report(Diagnostic(mark, "an include is a file path", found=repr(entry)))
-            continue
-        target = _resolve_include(entry, path)
-        absolute = os.path.abspath(target)
-        if absolute in chain:
-            cycle = " → ".join(os.path.basename(p) for p in [*chain[chain.index(absolute):],
-                                                              absolute])
-            report(Diagnostic(mark, f"include cycle: {cycle}", hint="remove one of the includes"))
-            continue
-        if not target.is_file():
-            report(Diagnostic(mark, f"included file not found: {entry}",
-                              expected=f"a file relative to {os.path.dirname(path) or '.'}, or "
-                              f"{LIBRARY_PREFIX}NAME.yaml for a shipped library file",
-                              found=str(target)))
-            continue
-        try:
-            included, _ = load_file(str(target))
-        except TaskFileError as error:
-            for diagnostic in error.diagnostics:
-                report(diagnostic)
-            continue
-        if validate(LibraryModel, included, f"library {entry}", report,
-                    mark=Mark(str(target), 1, 1)) is None:
-            continue
-        collect_macros(included, str(target), macros, report)
-        collect_includes(included, str(target), macros, report, [*chain, absolute])
+        return raw is None
+    return all([_include(entry, raw.item_marks[i], path, macros, report, chain)
+                for i, entry in enumerate(raw)])
+
+
+def _include_hint(entry: str, target: Path) -> str:
+    if entry.startswith(LIBRARY_PREFIX):
+        names = [f"{LIBRARY_PREFIX}{p.name}" for p in LIBRARY_DIR.glob("*.yaml")]
+    else:
+        folder = target.parent
+        names = [str(Path(entry).parent / p.name) if Path(entry).parent != Path(".") else p.name
+                 for p in folder.glob("*.y*ml")] if folder.is_dir() else []
+    return did_you_mean(entry, names) if names else "check the path"
+
+
+def _include(entry: Any, mark: Mark, path: str, macros: dict[str, Macro], report: _Collector,
+             chain: list[str]) -> bool:
+    if not isinstance(entry, str):
+        report(Diagnostic(mark, "an include is a file path", found=repr(entry)))
+        return False
+    target = _resolve_include(entry, path)
+    absolute = os.path.abspath(target)
+    if absolute in chain:
+        cycle = " → ".join(os.path.basename(p) for p in [*chain[chain.index(absolute):],
+                                                          absolute])
+        report(Diagnostic(mark, f"include cycle: {cycle}", hint="remove one of the includes"))
+        return True
+    if not target.is_file():
+        report(Diagnostic(mark, f"included file not found: {entry}",
+                          expected=f"a file relative to {os.path.dirname(path) or '.'}, or "
+                          f"{LIBRARY_PREFIX}NAME.yaml for a shipped library file",
+                          found=str(target), hint=_include_hint(entry, target)))
+        return False
+    try:
+        included, _ = load_file(str(target))
+    except TaskFileError as error:
+        for diagnostic in error.diagnostics:
+            report(diagnostic)
+        return False
+    if validate(LibraryModel, included, f"library {entry}", report,
+                mark=Mark(str(target), 1, 1)) is None:
+        return False
+    collect_macros(included, str(target), macros, report)
+    return collect_includes(included, str(target), macros, report, [*chain, absolute])

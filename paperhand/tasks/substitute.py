@@ -18,10 +18,30 @@ from paperhand.tasks.source import YMap, YSeq
 PLACEHOLDER = re.compile(r"\$\{([A-Za-z_][A-Za-z0-9_]*)\}")
 
 
+TEXT_KEYS = frozenset({"name", "doc", "description"})
+"""Keys whose text may embed placeholders (``name: "fold ${bring}"``)."""
+
+
 @dataclass(frozen=True)
 class Bound:
     value: Any
     mark: Mark
+
+
+@dataclass(frozen=True)
+class Free:
+    """A declared macro parameter without a value: a library's macro bodies are checked with
+    these standing for their arguments."""
+
+    name: str
+    type: str
+
+    def __str__(self) -> str:
+        return f"${{{self.name}}}"
+
+    def stand_in(self) -> Any:
+        """A value of the parameter's type, for the parts of validation that need one."""
+        return {"number": 1.0, "integer": 1, "boolean": True}.get(self.type, str(self))
 
 
 def new_map(like: YMap, items: dict[str, Any], value_marks: dict[str, Mark]) -> YMap:
@@ -45,10 +65,12 @@ def substitute(
     mark: Mark,
     report: Callable[[Diagnostic], None],
     skip: frozenset[str] = frozenset(),
+    key: str = "",
 ) -> tuple[Any, Mark]:
     """``value`` with every placeholder replaced; returns the new value and its mark.
 
-    Keys in ``skip`` (at the top level of a mapping) are left untouched.
+    Keys in ``skip`` (at the top level of a mapping) are left untouched. A placeholder must be
+    the whole value, except in the text of :data:`TEXT_KEYS`.
     """
     if isinstance(value, YMap):
         items: dict[str, Any] = {}
@@ -58,18 +80,30 @@ def substitute(
             if key in skip:
                 items[key], marks[key] = item, item_mark
             else:
-                items[key], marks[key] = substitute(item, bindings, item_mark, report)
+                items[key], marks[key] = substitute(item, bindings, item_mark, report, key=key)
         return new_map(value, items, marks), value.mark
     if isinstance(value, YSeq):
         pairs = [
-            substitute(item, bindings, value.item_marks[i], report) for i, item in enumerate(value)
+            substitute(item, bindings, value.item_marks[i], report, key=key)
+            for i, item in enumerate(value)
         ]
         return new_seq(value, [p[0] for p in pairs], [p[1] for p in pairs]), value.mark
     if isinstance(value, str) and "${" in value:
         whole = PLACEHOLDER.fullmatch(value)
         if whole:
             bound = _lookup(whole.group(1), bindings, mark, report)
-            return (bound.value, bound.mark) if bound else (value, mark)
+            if bound is None:
+                return value, mark
+            return (bound.value, mark if isinstance(bound.value, Free) else bound.mark)
+        if key not in TEXT_KEYS:
+            first = PLACEHOLDER.search(value)
+            name = first.group(1) if first else "name"
+            report(Diagnostic(
+                mark, f"a placeholder must be the whole value, found {value!r}",
+                expected=f'"${{{name}}}" alone, which keeps the parameter\'s type',
+                hint=f"declare a parameter that holds the whole value and write \"${{{name}}}\"",
+            ))
+            return value, mark
 
         def text(match: re.Match[str]) -> str:
             bound = _lookup(match.group(1), bindings, mark, report)
@@ -87,6 +121,7 @@ def _lookup(
     report(Diagnostic(
         mark, f"unknown parameter '${{{name}}}'",
         expected=f"one of: {', '.join(sorted(bindings))}" if bindings else "no parameters here",
-        hint=did_you_mean(name, bindings) or "declare it under `params:`",
+        hint=(hint if (hint := did_you_mean(name, bindings)).startswith("did you") else
+              f"declare it under `params:`, e.g. {name}: {{type: number}}"),
     ))
     return None

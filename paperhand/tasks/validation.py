@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import re
+import typing
 from collections.abc import Callable
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
 from paperhand.tasks.diagnostics import Diagnostic, Mark, did_you_mean
-from paperhand.tasks.source import UNKNOWN_MARK
+from paperhand.tasks.source import UNKNOWN_MARK, YMap, YSeq
 from paperhand.tasks.source import mark_of as locate
+from paperhand.tasks.strict import Loc, strict_problems
+from paperhand.tasks.substitute import Free, new_map, new_seq
 
 M = TypeVar("M", bound=BaseModel)
 Report = Callable[[Diagnostic], None]
@@ -62,9 +65,50 @@ def _unit_hint(loc: tuple[Any, ...], value: Any) -> str:
     return ""
 
 
+def _close(word: str, choices: list[str]) -> str:
+    hint = did_you_mean(word, choices)
+    return hint if hint.startswith("did you") else ""
+
+
+def _slug(text: str) -> str:
+    slug = re.sub(r"[^a-z0-9_-]+", "-", text.lower()).strip("-_")
+    return slug or "my-task"
+
+
+def _is_sequence_item(loc: tuple[Any, ...], kind: str) -> bool:
+    return kind != "missing" or (bool(loc) and isinstance(loc[-1], int))
+
+
+def _length_diagnostic(model: type[BaseModel], data: Any, loc: tuple[Any, ...], kind: str, item: Any, where: str,
+                       mark_of: Callable[..., Mark]) -> Diagnostic:
+    """``size_mm: [150]``: a list of the wrong length, said as such."""
+    seq_loc = loc[:-1] if kind == "missing" else loc
+    value: Any = data
+    for part in seq_loc:
+        value = value[part] if isinstance(value, dict | list) else None
+    count = len(value) if isinstance(value, list | tuple) else 0
+    wanted = (item.get("ctx") or {}).get("expected", 0)
+    if kind == "missing":
+        wanted = _tuple_length(model, loc) or (int(loc[-1]) + 1)
+    noun = "value" if wanted == 1 else "values"
+    return Diagnostic(
+        mark_of(data, seq_loc), f"{where}: {_path(seq_loc)}: expected {wanted} {noun}, "
+        f"found {count}", found=_describe(value),
+        hint=f"write {_path(seq_loc).rsplit('.', 1)[-1]}: [{', '.join(['...'] * int(wanted))}]",
+    )
+
+
+def _tuple_length(model: type[BaseModel], loc: tuple[Any, ...]) -> int:
+    """How many items the fixed-length tuple field at ``loc[:-1]`` takes, or 0 if unknown."""
+    owner = model if len(loc) == 2 else _nested_model(model, loc[:-2])
+    field = owner.model_fields.get(str(loc[-2])) if owner else None
+    args = typing.get_args(field.annotation) if field else ()
+    return 0 if not args or args[-1] is Ellipsis else len(args)
+
+
 def diagnostics_from(
     error: ValidationError, model: type[BaseModel], data: Any, where: str,
-    fallback: Mark | None = None,
+    fallback: Mark | None = None, items: list[Any] | None = None,
 ) -> list[Diagnostic]:
     """One diagnostic per pydantic error, located in ``data`` (a loaded YAML node).
 
@@ -77,7 +121,7 @@ def diagnostics_from(
         return fallback if fallback is not None and found == UNKNOWN_MARK else found
 
     found: list[Diagnostic] = []
-    for item in error.errors(include_url=False):
+    for item in error.errors(include_url=False) if items is None else items:
         loc = tuple(item["loc"])
         kind = item["type"]
         if kind == "extra_forbidden":
@@ -87,7 +131,15 @@ def diagnostics_from(
             found.append(Diagnostic(
                 mark_of(data, loc, key=True), f"unknown key '{key}' in {where}",
                 expected=f"one of: {', '.join(keys)}" if keys else "",
-                hint=did_you_mean(key, keys) if keys else "remove it",
+                hint=_close(key, keys) or "remove it",
+            ))
+        elif kind in ("missing", "too_short", "too_long") and _is_sequence_item(loc, kind):
+            found.append(_length_diagnostic(model, data, loc, kind, item, where, mark_of))
+        elif kind == "string_pattern_mismatch" and loc == ("name",):
+            found.append(Diagnostic(
+                mark_of(data, loc), f"{where}: name {item.get('input')!r} is not a task name",
+                expected="lower-case letters, digits, '-' and '_', starting with a letter or digit",
+                hint=f"e.g. name: {_slug(str(item.get('input')))}",
             ))
         elif kind == "missing":
             key = str(loc[-1])
@@ -110,20 +162,94 @@ def diagnostics_from(
     return found
 
 
+_VALUE_ERRORS = frozenset({
+    "greater_than", "greater_than_equal", "less_than", "less_than_equal", "multiple_of",
+    "finite_number", "literal_error", "enum", "string_pattern_mismatch", "string_too_short",
+    "string_too_long", "unknown_point", "unknown_colour", "unmarked_point", "value_error",
+})
+"""Errors that depend on a value, not only on its type: not decided for a :class:`Free`."""
+
+
+def _stand_ins(data: Any) -> tuple[Any, set[Loc]]:
+    """``data`` with each :class:`Free` (at most two levels deep) replaced by a value of its
+    type, and where they were."""
+    free: set[Loc] = set()
+
+    def swap(value: Any, loc: Loc) -> Any:
+        if isinstance(value, Free):
+            free.add(loc)
+            return value.stand_in()
+        if isinstance(value, YSeq) and len(loc) == 1:
+            return new_seq(value, [swap(v, (*loc, i)) for i, v in enumerate(value)],
+                           list(value.item_marks))
+        if isinstance(value, list) and len(loc) == 1:
+            return [swap(v, (*loc, i)) for i, v in enumerate(value)]
+        return value
+
+    items = {k: swap(v, (k,)) for k, v in data.items()}
+    if not free:
+        return data, free
+    if isinstance(data, YMap):
+        return new_map(data, items, dict(data.value_marks)), free
+    return items, free
+
+
+def _strict_diagnostic(data: Any, loc: Loc, expected: str, where: str, fallback: Mark | None,
+                       unbound: Any = None) -> Diagnostic:
+    """``unbound``: the data before :func:`_stand_ins`, when ``loc`` holds a :class:`Free`."""
+    value: Any = unbound if unbound is not None else data
+    for part in loc:
+        value = value[part]
+    found = locate(data, loc)
+    if isinstance(value, Free):
+        return Diagnostic(
+            fallback if fallback is not None and found == UNKNOWN_MARK else found,
+            f"{where}: {_path(loc)}: expected {expected}, found the {value.type} parameter "
+            f"'{value}'", hint=f"pass a parameter of the right type, not '{value}'")
+    hint = ""
+    if isinstance(value, str) and value.lower() in ("yes", "no", "on", "off", "y", "n"):
+        hint = f"write {'true' if value.lower() in ('yes', 'on', 'y') else 'false'}"
+    elif isinstance(value, str):
+        hint = _unit_hint(loc, value) or "write the value without quotes"
+    elif isinstance(value, bool) or "boolean" in expected:
+        hint = "write true or false" if "boolean" in expected else "write a number"
+    kind = "the text" if isinstance(value, str) else type(value).__name__
+    return Diagnostic(
+        fallback if fallback is not None and found == UNKNOWN_MARK else found,
+        f"{where}: {_path(loc)}: expected {expected}, found {kind} {_describe(value)}",
+        hint=hint,
+    )
+
+
 def validate(
     model: type[M], data: Any, where: str, report: Report, context: dict[str, Any] | None = None,
     mark: Mark | None = None,
 ) -> M | None:
-    """``model`` validated from ``data``, or None after reporting every problem."""
+    """``model`` validated from ``data``, or None after reporting every problem.
+
+    Values are taken exactly as written (:mod:`paperhand.tasks.strict`); a :class:`Free`
+    macro parameter is checked for its type only.
+    """
     if not isinstance(data, dict):
         report(Diagnostic(
             mark or locate(data, ()), f"{where} must be a mapping",
             expected="key: value pairs", found=_describe(data),
         ))
         return None
+    original = data
+    data, free = _stand_ins(data)
+    strict = strict_problems(model, data)
+    refused = {loc for loc, _ in strict}
+    for loc, expected in strict:
+        report(_strict_diagnostic(data, loc, expected, where, mark, original if loc in free
+                                  else None))
     try:
-        return model.model_validate(data, context=context)
+        validated = model.model_validate(data, context=context)
     except ValidationError as error:
-        for diagnostic in diagnostics_from(error, model, data, where, mark):
+        kept = [item for item in error.errors(include_url=False)
+                if tuple(item["loc"]) not in refused
+                and (tuple(item["loc"]) not in free or item["type"] not in _VALUE_ERRORS)]
+        for diagnostic in diagnostics_from(error, model, data, where, mark, kept):
             report(diagnostic)
         return None
+    return None if strict else validated

@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 from pydantic import Field
 
-from paperhand.params import Params
+from paperhand.params import Params, PointName
 from paperhand.robots import dual_arm
 from paperhand.robots.interface import HandArm, RobotFault
 from paperhand.sheet import SheetSpec
@@ -55,7 +55,7 @@ class OrigamiParams(Params):
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
-    fold: tuple[str, str] = Field(("C", "A"), description="points the evaluated fold brings together")
+    fold: tuple[PointName, PointName] = Field(("C", "A"), description="points the evaluated fold brings together")
 
 
 class OrigamiWorld(SimWorld):

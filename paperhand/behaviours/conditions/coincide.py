@@ -7,7 +7,7 @@ from pydantic import Field
 
 from paperhand.behaviours.base import Condition
 from paperhand.behaviours.origami_vision import CAMERA, look, tracker
-from paperhand.behaviours.registry import PointName, condition
+from paperhand.behaviours.registry import MarkedPoint, condition
 from paperhand.params import Params
 from paperhand.perception.corners import CornerEstimate, CornerTracker
 from paperhand.perception.uncovered import footprint_excess
@@ -15,7 +15,7 @@ from paperhand.sheet import MARKER_SIDE_MM
 
 
 class CoincideParams(Params):
-    points: tuple[PointName, PointName] = Field(description="the two points, e.g. [C, A]")
+    points: tuple[MarkedPoint, MarkedPoint] = Field(description="the two points, e.g. [C, A]")
     within_mm: float = Field(5.0, gt=0, description="largest accepted distance")
     in_plane: bool = Field(
         True, description="compare in the table plane, ignoring height (false: a corner "

@@ -20,6 +20,7 @@ class RubbingAndInsertingParams(FoldParams):
 class RubbingAndInserting(Primitive[RubbingAndInsertingParams]):
     """Rub two folded layers apart and insert a finger into the gap."""
 
+    implemented = False
     max_duration_s = 20.0
 
     def step(self) -> Status:

@@ -19,6 +19,7 @@ class SquashingParams(FoldParams):
 class Squashing(Primitive[SquashingParams]):
     """Open the gap and squash it flat, fingertips either side of the fold line."""
 
+    implemented = False
     max_duration_s = 20.0
 
     def step(self) -> Status:

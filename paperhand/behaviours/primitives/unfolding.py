@@ -19,6 +19,7 @@ class UnfoldingParams(FoldParams):
 class Unfolding(Primitive[UnfoldingParams]):
     """Open a folded flap until it stands perpendicular to the lower part."""
 
+    implemented = False
     max_duration_s = 20.0
 
     def step(self) -> Status:
