@@ -28,6 +28,23 @@ app = typer.Typer(
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 out = Console(highlight=False, soft_wrap=True)
 
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        out.print(f"paperhand {version('paperhand')}", markup=False)
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="print the version and exit")] = False,
+) -> None:
+    """Robot paper-handling tasks written as YAML task graphs of motion primitives."""
+
+
 def die(message: str, code: int = 2) -> NoReturn:
     err.print(f"paperhand: {message}", markup=False)
     raise typer.Exit(code)
@@ -161,13 +178,17 @@ def run(
     video: Annotated[Path | None, typer.Option(help="write an mp4 of a camera")] = None,
     video_camera: Annotated[str | None, typer.Option(help="camera for --video")] = None,
     video_fps: Annotated[float, typer.Option(help="frames per simulated second")] = 30.0,
+    force: Annotated[bool, typer.Option("--force", help="clear a non-empty --out folder")] = False,
 ) -> None:
     """Run a task in its simulated world and write OUT/result.json.
 
     Example: paperhand run sheet-separation --seed 1 --out runs/sep1
     """
-    from paperhand.run_command import run_command
+    from paperhand.run_command import prepare_out_dir, run_command
 
+    problem = prepare_out_dir(out_dir, force)
+    if problem:
+        die(problem)
     code = run_command(task, seed, out_dir, _overrides(overrides or []), trace=trace, live=live,
                        video=video, video_camera=video_camera, video_fps=video_fps)
     raise typer.Exit(code)

@@ -5,15 +5,18 @@ from __future__ import annotations
 from typing import Any
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from paperhand.behaviours.registry import NodeSpec, specs
+from paperhand.robots.registry import ROBOTS
 
 
 def _unit(name: str, extra: Any) -> str:
     if isinstance(extra, dict) and "unit" in extra:
         return str(extra["unit"])
-    for suffix, unit in (("_mm_s", "mm/s"), ("_rad_s", "rad/s"), ("_m_s", "m/s"),
+    for suffix, unit in (("_mm_s", "mm/s"), ("_rad_s", "rad/s"), ("_deg_s", "deg/s"),
+                         ("_m_s", "m/s"), ("_n_m", "N m"),
                          ("_mm", "mm"), ("_s", "s"), ("_n", "N"), ("_rad", "rad"),
                          ("_hz", "Hz"), ("_deg", "deg"), ("_m", "m")):
         if name.endswith(suffix):
@@ -39,6 +42,7 @@ def describe(spec: NodeSpec) -> dict[str, Any]:
             "doc": field.description or "",
         })
     return {"name": spec.name, "kind": spec.kind, "robots": list(spec.robots),
+            "implemented_on": spec.implemented_on(ROBOTS),
             "summary": spec.summary, "primary": spec.primary, "params": params}
 
 
@@ -57,7 +61,7 @@ def describe_all() -> list[dict[str, Any]]:
 def print_table(console: Console) -> None:
     for kind in ("primitive", "condition"):
         table = Table(title=f"{kind}s", show_lines=True, expand=False)
-        for column in ("name", "robots", "parameters", "what it does"):
+        for column in ("name", "implemented on", "parameters", "what it does"):
             table.add_column(column, overflow="fold")
         for entry in describe_all():
             if entry["kind"] != kind:
@@ -68,6 +72,8 @@ def print_table(console: Console) -> None:
                 default = " (required)" if p["required"] else f" = {p['default']!r}"
                 lines.append(f"{p['name']}: {p['type']}{unit}{default}"
                              + (f" — {p['doc']}" if p["doc"] else ""))
-            table.add_row(entry["name"], ", ".join(entry["robots"]) or "any",
-                          "\n".join(lines) or "—", entry["summary"])
+            robots = ", ".join(entry["implemented_on"]) or (
+                f"none yet (declared for {', '.join(entry['robots']) or 'any'})")
+            table.add_row(escape(entry["name"]), escape(robots),
+                          escape("\n".join(lines)) or "—", escape(entry["summary"]))
         console.print(table)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +59,31 @@ def summary_table(result: dict[str, Any]) -> Table:
     for key, value in sorted(result.get("metrics", {}).items()):
         table.add_row(key, _shown(value))
     return table
+
+
+def prepare_out_dir(out_dir: Path | None, force: bool) -> str:
+    """Why ``out_dir`` cannot take a new run (it holds files of another one), or "".
+
+    With ``force`` its contents are removed first, so no old trace or video outlives the run
+    it belongs to.
+    """
+    if out_dir is None or not out_dir.exists():
+        return ""
+    if not out_dir.is_dir():
+        return f"--out {out_dir} is a file, not a folder"
+    entries = sorted(out_dir.iterdir())
+    if not entries:
+        return ""
+    if not force:
+        shown = ", ".join(e.name for e in entries[:4]) + (", ..." if len(entries) > 4 else "")
+        return (f"--out {out_dir} is not empty ({shown}); choose a new folder, or add --force "
+                "to clear it")
+    for entry in entries:
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+    return ""
 
 
 def run_command(

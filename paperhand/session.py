@@ -20,7 +20,7 @@ from paperhand.robots.interface import RobotFault
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.diagnostics import TaskFileError
 from paperhand.tasks.graph import TaskGraph
-from paperhand.tasks.load import load_task, shipped_task
+from paperhand.tasks.load import load_task, shipped_task, shipped_task_hint
 from paperhand.tasks.observer import RunObserver
 from paperhand.tasks.runner import run_tree
 from paperhand.world.catalog import worlds
@@ -40,10 +40,8 @@ def resolve_task(task: str) -> Path:
     shipped = shipped_task(task)
     if shipped is not None:
         return shipped
-    raise TaskNotFound(
-        f"no task file '{task}' and no shipped task of that name "
-        "(`paperhand tasks` lists the shipped ones)"
-    )
+    raise TaskNotFound(f"no task file '{task}' and no shipped task of that name; "
+                       f"{shipped_task_hint(task)}")
 
 
 def load(task: str, overrides: Mapping[str, str] | None = None) -> TaskGraph:

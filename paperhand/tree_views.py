@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import unicodedata
 
 import py_trees
+
+from paperhand.views.dot import dot_source
 
 FORMATS = ("unicode", "ascii", "dot", "svg", "png", "btcpp-xml")
 
@@ -31,12 +34,26 @@ def _kind(node: py_trees.behaviour.Behaviour) -> str:
     return "leaf"
 
 
-def text_tree(root: py_trees.behaviour.Behaviour, symbols: dict[str, str]) -> str:
+_TO_ASCII = str.maketrans({"→": "->", "←": "<-", "≤": "<=", "≥": ">=", "×": "x", "≠": "!=",
+                           "µ": "u", "°": "deg", "—": "-", "–": "-", "⟳": "R", "¬": "!",
+                           "∧": "&", "∨": "|", "σ": "sigma", "μ": "mu"})
+
+
+def ascii_text(text: str) -> str:
+    """``text`` in pure ASCII: known symbols spelt out, accents dropped, the rest as ``?``."""
+    spelt = unicodedata.normalize("NFKD", text.translate(_TO_ASCII))
+    return "".join(c for c in spelt if not unicodedata.combining(c)).encode(
+        "ascii", "replace").decode()
+
+
+def text_tree(root: py_trees.behaviour.Behaviour, symbols: dict[str, str],
+              pure_ascii: bool = False) -> str:
     """py_trees' text view, with symbols for paperhand's own composites too."""
     lines: list[str] = []
 
     def visit(node: py_trees.behaviour.Behaviour, depth: int) -> None:
-        lines.append(f"{'    ' * depth}{symbols[_kind(node)]} {node.name}")
+        name = ascii_text(node.name) if pure_ascii else node.name
+        lines.append(f"{'    ' * depth}{symbols[_kind(node)]} {name}")
         for child in node.children:
             visit(child, depth + 1)
 
@@ -50,14 +67,14 @@ def render_tree(tree: py_trees.trees.BehaviourTree, format: str) -> str | bytes:
     if format == "unicode":
         return text_tree(root, _UNICODE)
     if format == "ascii":
-        return text_tree(root, _ASCII)
+        return text_tree(root, _ASCII, pure_ascii=True)
     if format == "btcpp-xml":
         from paperhand.behaviours.registry import specs
         from paperhand.views.btcpp import to_btcpp_xml
 
         return to_btcpp_xml(tree, specs())
     if format in ("dot", "svg", "png"):
-        dot = py_trees.display.dot_tree(root).to_string()
+        dot = dot_source(root)
         if format == "dot":
             return dot
         program = shutil.which("dot")

@@ -6,7 +6,7 @@ import cv2
 import pytest
 from _trace_double import ScriptedHand, run, sample_tree
 
-from paperhand.robots.interface import RobotError
+from paperhand.tasks.observer import ObserverRefused
 from paperhand.views.video import VideoWriter
 
 
@@ -29,5 +29,5 @@ def test_video_has_one_frame_per_period_of_robot_time(tmp_path):
 
 
 def test_unknown_camera_is_refused(tmp_path):
-    with pytest.raises(RobotError, match="no camera 'side'"):
+    with pytest.raises(ObserverRefused, match="no camera 'side'"):
         run(sample_tree(), ScriptedHand(), [VideoWriter(tmp_path / "x.mp4", "side")])

@@ -17,6 +17,7 @@ from paperhand.tasks.load import (
     collect_includes,
     collect_macros,
     load_task,
+    shipped_task_hint,
 )
 from paperhand.tasks.schema import LIBRARY_SCHEMA, LibraryModel
 from paperhand.tasks.source import YMap, load_file
@@ -32,8 +33,10 @@ def validate_file(path: Path, catalog: Catalog | None = None) -> str:
 
         catalog = default_catalog()
     if not path.is_file():
-        raise TaskFileError([Diagnostic(Mark(str(path), 1, 1), "no such file",
-                                        hint="check the path (shipped files: paperhand:NAME.yaml)")])
+        hint = shipped_task_hint(str(path))
+        if not hint.startswith("did you"):
+            hint = "check the path (shipped files: paperhand:NAME.yaml, shipped tasks by name)"
+        raise TaskFileError([Diagnostic(Mark(str(path), 1, 1), "no such file", hint=hint)])
     doc, _ = load_file(path)
     if isinstance(doc, YMap) and doc.get("schema") == LIBRARY_SCHEMA:
         problems: list[Diagnostic] = []

@@ -53,6 +53,14 @@ def shipped_task(name: str) -> Path | None:
     return path if path.is_file() else None
 
 
+def shipped_task_hint(name: str) -> str:
+    """A did-you-mean among the shipped task names, or where to find them."""
+    names = [p.stem.replace("_", "-") for p in LIBRARY_DIR.glob("*.yaml")
+             if f"schema: {TASK_SCHEMA}" in p.read_text(encoding="utf-8", errors="replace")]
+    close = did_you_mean(Path(name).stem.replace("_", "-"), names)
+    return close if close.startswith("did you") else "`paperhand tasks` lists the shipped ones"
+
+
 def load_task(
     path: str | os.PathLike[str], catalog: Catalog, overrides: Mapping[str, str] | None = None
 ) -> TaskGraph:

@@ -13,6 +13,11 @@ import py_trees
 from paperhand.behaviours.context import RunContext
 
 
+class ObserverRefused(ValueError):
+    """An observer cannot do what the command line asked of it (film a camera the robot does
+    not have): the run is INVALID (exit 2), not an ERROR of the robot."""
+
+
 class RunObserver(Protocol):
     def started(self, tree: py_trees.trees.BehaviourTree, context: RunContext, task: str) -> None:
         """Before the first tick; the tree is set up and the robot is at time 0."""

@@ -18,7 +18,7 @@ from py_trees.common import Status
 from paperhand.behaviours.base import PrimitiveUnavailable
 from paperhand.behaviours.context import RunContext
 from paperhand.robots.interface import RobotError, RobotFault
-from paperhand.tasks.observer import RunObserver
+from paperhand.tasks.observer import ObserverRefused, RunObserver
 
 
 @dataclass
@@ -110,6 +110,8 @@ def run_tree(
                 status, reason = "FAILURE", f"task timeout_s of {timeout_s:g} s reached"
                 break
             robot.advance()
+    except ObserverRefused as refusal:
+        status, reason = "INVALID", str(refusal)
     except RobotFault as fault:
         status, reason = "ERROR", f"robot fault: {fault.reason} at t={fault.time_s:.3f} s"
     except (PrimitiveUnavailable, RobotError) as error:

@@ -14,6 +14,7 @@ import py_trees
 
 from paperhand.behaviours.context import RunContext
 from paperhand.robots.interface import RobotError
+from paperhand.tasks.observer import ObserverRefused
 from paperhand.views.active import active_primitives
 
 MIN_WIDTH = 480
@@ -42,7 +43,7 @@ class VideoWriter:
 
     One frame is rendered every ``1 / fps`` seconds of robot time, so the video plays at
     real speed whatever the tick rate. ``camera=None`` takes the robot's first camera; an
-    unknown camera raises :class:`RobotError` in ``started`` (the run ends with ERROR).
+    unknown camera raises :class:`ObserverRefused` in ``started`` (the run is INVALID, exit 2).
     """
 
     def __init__(self, path: str | os.PathLike[str], camera: str | None = None,
@@ -60,7 +61,7 @@ class VideoWriter:
                 raise RobotError(f"robot {context.robot.name!r} has no camera to film with")
             self.camera = cameras[0]
         elif self.camera not in cameras:
-            raise RobotError(f"no camera {self.camera!r} on {context.robot.name!r}; "
+            raise ObserverRefused(f"no camera {self.camera!r} on {context.robot.name!r}; "
                              f"cameras: {', '.join(cameras) or 'none'}")
         self._task = task
         self._next_index = 0
