@@ -145,9 +145,10 @@ def schema(
 
     Example: paperhand schema -o paperhand.schema.json
     """
+    from paperhand.catalog import default_catalog
     from paperhand.tasks.json_schema import task_json_schema
 
-    text = json.dumps(task_json_schema(), indent=2)
+    text = json.dumps(task_json_schema(default_catalog()), indent=2)
     if output is None:
         out.print(text, markup=False)
     else:
