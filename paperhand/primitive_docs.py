@@ -10,18 +10,7 @@ from rich.table import Table
 
 from paperhand.behaviours.registry import NodeSpec, specs
 from paperhand.robots.registry import ROBOTS
-
-
-def _unit(name: str, extra: Any) -> str:
-    if isinstance(extra, dict) and "unit" in extra:
-        return str(extra["unit"])
-    for suffix, unit in (("_mm_s", "mm/s"), ("_rad_s", "rad/s"), ("_deg_s", "deg/s"),
-                         ("_m_s", "m/s"), ("_n_m", "N m"),
-                         ("_mm", "mm"), ("_s", "s"), ("_n", "N"), ("_rad", "rad"),
-                         ("_hz", "Hz"), ("_deg", "deg"), ("_m", "m")):
-        if name.endswith(suffix):
-            return unit
-    return ""
+from paperhand.units import unit_of
 
 
 def _type_name(annotation: Any) -> str:
@@ -36,7 +25,7 @@ def describe(spec: NodeSpec) -> dict[str, Any]:
         params.append({
             "name": field.alias or name,
             "type": _type_name(field.annotation),
-            "unit": _unit(name, field.json_schema_extra),
+            "unit": unit_of(name, field.json_schema_extra),
             "required": required,
             "default": None if required else _plain(field.get_default(call_default_factory=True)),
             "doc": field.description or "",

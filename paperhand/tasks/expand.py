@@ -239,19 +239,26 @@ class NodeExpander:
         declared = macro.model.params
         marks = getattr(args, "value_marks", {})
         key_marks = getattr(args, "key_marks", {})
+        misspelt: set[str] = set()
         for key in args:
             if key not in declared:
                 ok = False
+                hint = did_you_mean(key, [n for n in declared if n not in args])
+                if hint.startswith("did you"):
+                    misspelt.add(hint.split("'")[1])
                 self.report(Diagnostic(
                     key_marks.get(key, mark), f"macro '{macro.name}' has no parameter '{key}'",
                     expected=f"one of: {', '.join(declared)}" if declared else "no parameters",
-                    hint=did_you_mean(key, declared)))
+                    hint=hint if hint.startswith("did you") else "remove it"))
         bindings: dict[str, Bound] = {}
         for name, decl in declared.items():
             if name in args:
                 value, where = args[name], marks.get(name, mark)
             elif decl.default is not None:
                 value, where = decl.default, macro.mark
+            elif name in misspelt:
+                ok = False  # reported as the misspelt key
+                continue
             else:
                 ok = False
                 self.report(Diagnostic(mark, f"macro '{macro.name}' needs parameter '{name}'",

@@ -25,7 +25,7 @@ from paperhand.tasks.schema import (
 from paperhand.tasks.shipped_macros import shipped_macros
 
 _NODE = {"$ref": "#/$defs/node"}
-_NODES = {"type": "array", "items": _NODE}
+_NODES = {"type": "array", "items": _NODE, "minItems": 1}
 _COND = {"$ref": "#/$defs/condition"}
 PLACEHOLDER = {"type": "string", "pattern": r"^\$\{[A-Za-z_][A-Za-z0-9_]*\}$",
                "description": "a parameter of the task or macro: \"${name}\""}
@@ -156,13 +156,15 @@ def _forms(decorations: dict[str, Any]) -> list[dict[str, Any]]:
                                                         "fallback") else _COND}
         if key == "guard":
             props["steps"] = _NODES
+        extra: dict[str, Any] = {}
         if key == "repeat":
             count = with_placeholders({"type": "integer", "minimum": 1})
             props.update(until=_COND, count=count, max_iterations=count)
+            extra["oneOf"] = [{"required": ["until"]}, {"required": ["count"]}]
         if key == "parallel":
             props["policy"] = {"enum": ["all", "one"]}
         forms.append({"type": "object", "properties": props, "required": [key],
-                      "additionalProperties": False})
+                      "additionalProperties": False, **extra})
     return forms
 
 
@@ -189,9 +191,10 @@ def task_json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
             "properties": {"do": {"const": name}, "with": _params(spec.params), **decorations},
             "required": ["do"], "additionalProperties": False,
         })
-    reserved = [n for n, s in nodes.items() if s.kind == "primitive"]
+    reserved = list(nodes)
     task = _inline(TaskModel)
     task.pop("$defs", None)
+    task["oneOf"] = [{"required": ["sheet"]}, {"required": ["stack"]}]
     task["properties"].update(
         steps=_NODES, success={"type": "array", "items": _COND},
         macros={"type": "object", "additionalProperties": {"$ref": "#/$defs/macro"}},
@@ -212,6 +215,13 @@ def task_json_schema(catalog: Catalog | None = None) -> dict[str, Any]:
         "macro": macro, "param": param, "library": library,
         "sheet": _params(SheetModel), "stack": _params(StackModel),
     }
+    if catalog is not None:
+        task["properties"]["robot"] = {"enum": sorted(catalog.robots),
+                                       "description": "the robot that runs the task"}
+        markers = defs["sheet"]["properties"]["markers"]
+        if catalog.colours:
+            mapping = markers["anyOf"][0] if "anyOf" in markers else markers
+            mapping["additionalProperties"] = {"enum": sorted(catalog.colours)}
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": "paperhand/task@1",

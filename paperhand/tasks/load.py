@@ -119,18 +119,21 @@ def _task_params(doc: YMap, overrides: dict[str, str], report: _Collector) -> di
     raw = doc.get("params", {})
     where = doc.value_marks.get("params", doc.mark)
     declared: dict[str, ParamDecl] = {}
+    failed: set[str] = set()
     if isinstance(raw, dict):
         for name, value in raw.items():
             decl = validate(ParamDecl, value, f"task parameter '{name}'", report,
                             mark=raw.value_marks.get(name, where))
             if decl:
                 declared[name] = decl
+            else:
+                failed.add(name)
     for name in overrides:
-        if name not in declared:
+        if name not in declared and name not in failed:
             report(Diagnostic(where, f"--set {name}=...: the task has no parameter '{name}'",
                               expected=", ".join(declared) or "no parameters",
                               hint=did_you_mean(name, declared)))
-    bindings: dict[str, Bound] = {}
+    bindings = {name: Bound(Free.unknown(name), where) for name in failed}
     for name, decl in declared.items():
         mark = raw.value_marks.get(name, where)
         value = parse_override(decl.type, overrides[name]) if name in overrides else decl.default
@@ -285,8 +288,15 @@ def _include_hint(entry: str, target: Path) -> str:
     else:
         folder = target.parent
         names = [str(Path(entry).parent / p.name) if Path(entry).parent != Path(".") else p.name
-                 for p in folder.glob("*.y*ml")] if folder.is_dir() else []
+                 for p in folder.glob("*.y*ml") if _is_library(p)] if folder.is_dir() else []
     return did_you_mean(entry, names) if names else "check the path"
+
+
+def _is_library(path: Path) -> bool:
+    try:
+        return LIBRARY_SCHEMA in path.read_text(encoding="utf-8", errors="replace")[:4000]
+    except OSError:
+        return False
 
 
 def _include(entry: Any, mark: Mark, path: str, macros: dict[str, Macro], report: _Collector,

@@ -63,7 +63,7 @@ class TaskModel(Params):
     world: WorldRef
     sheet: dict[str, Any] | None = Field(default=None, description="the sheet (see SheetModel)")
     stack: dict[str, Any] | None = Field(default=None, description="the stack (see StackModel)")
-    params: dict[str, ParamDecl] = Field(default_factory=dict)
+    params: dict[str, Any] = Field(default_factory=dict, description="name -> ParamDecl")
     include: list[str] = Field(default_factory=list)
     macros: dict[str, Any] = Field(default_factory=dict)
     steps: list[Any] = Field(min_length=1)

@@ -39,6 +39,11 @@ class Free:
     def __str__(self) -> str:
         return f"${{{self.name}}}"
 
+    @classmethod
+    def unknown(cls, name: str) -> Free:
+        """A value already reported as wrong: checked no further, so it is reported once."""
+        return cls(name, "any")
+
     def stand_in(self) -> Any:
         """A value of the parameter's type, for the parts of validation that need one."""
         return {"number": 1.0, "integer": 1, "boolean": True}.get(self.type, str(self))
@@ -93,7 +98,7 @@ def substitute(
         if whole:
             bound = _lookup(whole.group(1), bindings, mark, report)
             if bound is None:
-                return value, mark
+                return Free.unknown(whole.group(1)), mark
             return (bound.value, mark if isinstance(bound.value, Free) else bound.mark)
         if key not in TEXT_KEYS:
             first = PLACEHOLDER.search(value)
@@ -103,7 +108,7 @@ def substitute(
                 expected=f'"${{{name}}}" alone, which keeps the parameter\'s type',
                 hint=f"declare a parameter that holds the whole value and write \"${{{name}}}\"",
             ))
-            return value, mark
+            return Free.unknown(name), mark
 
         def text(match: re.Match[str]) -> str:
             bound = _lookup(match.group(1), bindings, mark, report)

@@ -33,7 +33,7 @@ def type_error(
 ) -> str | None:
     """Why ``value`` is not a valid ``kind``, or None when it is (``points=None``: any name)."""
     if isinstance(value, Free):
-        if value.type == kind or (kind == "number" and value.type == "integer"):
+        if value.type in (kind, "any") or (kind == "number" and value.type == "integer"):
             return None
         return f"expected {a(kind)}, found the {value.type} parameter '{value}'"
     wanted = _PYTHON_TYPES[kind]

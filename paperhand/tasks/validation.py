@@ -14,6 +14,7 @@ from paperhand.tasks.source import UNKNOWN_MARK, YMap, YSeq
 from paperhand.tasks.source import mark_of as locate
 from paperhand.tasks.strict import Loc, strict_problems
 from paperhand.tasks.substitute import Free, new_map, new_seq
+from paperhand.units import unit_of
 
 M = TypeVar("M", bound=BaseModel)
 Report = Callable[[Diagnostic], None]
@@ -58,11 +59,17 @@ def _unit_hint(loc: tuple[Any, ...], value: Any) -> str:
     """A fix for ``timeout_s: 3 s``: the unit belongs in the key, the value is a number."""
     key = next((p for p in reversed(loc) if isinstance(p, str)), "")
     if isinstance(value, str) and _WITH_UNIT.match(value):
-        unit = key.rsplit("_", 1)[-1] if "_" in key else ""
+        unit = unit_of(key)
         number = re.match(r"\s*[-+]?[0-9.]+(e[-+]?[0-9]+)?", value)
         suffix = f" (the key '{key}' already says the unit: {unit})" if unit else ""
         return f"write the number alone, e.g. {key}: {number.group(0).strip() if number else 1}{suffix}"
     return ""
+
+
+def _plain(message: str) -> str:
+    """pydantic's "Input should be greater than 0" as "expected a value greater than 0"."""
+    message = re.sub(r"^Input should be (greater|less)", r"expected a value \1", message)
+    return message.replace("Input should be ", "expected ", 1)
 
 
 def _close(word: str, choices: list[str]) -> str:
@@ -87,15 +94,20 @@ def _length_diagnostic(model: type[BaseModel], data: Any, loc: tuple[Any, ...], 
     for part in seq_loc:
         value = value[part] if isinstance(value, dict | list) else None
     count = len(value) if isinstance(value, list | tuple) else 0
-    wanted = (item.get("ctx") or {}).get("expected", 0)
-    if kind == "missing":
-        wanted = _tuple_length(model, loc) or (int(loc[-1]) + 1)
+    ctx = item.get("ctx") or {}
+    key = _path(seq_loc).rsplit(".", 1)[-1]
+    if kind == "missing" or (kind == "too_long" and ctx.get("field_type") == "Tuple"):
+        wanted = _tuple_length(model, loc) or ctx.get("max_length") or (int(loc[-1]) + 1)
+        bound, hint = f"{wanted}", f"write {key}: [{', '.join(['...'] * int(wanted))}]"
+    elif kind == "too_short":
+        wanted = ctx.get("min_length", 1)
+        bound, hint = f"at least {wanted}", f"give {key} at least {wanted} item(s)"
+    else:
+        wanted = ctx.get("max_length", 0)
+        bound, hint = f"at most {wanted}", f"remove items from {key}"
     noun = "value" if wanted == 1 else "values"
-    return Diagnostic(
-        mark_of(data, seq_loc), f"{where}: {_path(seq_loc)}: expected {wanted} {noun}, "
-        f"found {count}", found=_describe(value),
-        hint=f"write {_path(seq_loc).rsplit('.', 1)[-1]}: [{', '.join(['...'] * int(wanted))}]",
-    )
+    return Diagnostic(mark_of(data, seq_loc), f"{where}: {_path(seq_loc)}: expected {bound} "
+                      f"{noun}, found {count}", found=_describe(value), hint=hint)
 
 
 def _tuple_length(model: type[BaseModel], loc: tuple[Any, ...]) -> int:
@@ -152,7 +164,7 @@ def diagnostics_from(
                 hint=f"add `{key}: ...`",
             ))
         else:
-            message = str(item["msg"]).removeprefix("Value error, ")
+            message = _plain(str(item["msg"]).removeprefix("Value error, "))
             path = _path(loc)
             found.append(Diagnostic(
                 mark_of(data, loc), f"{where}: {path + ': ' if path else ''}{message}",
@@ -206,19 +218,34 @@ def _strict_diagnostic(data: Any, loc: Loc, expected: str, where: str, fallback:
             fallback if fallback is not None and found == UNKNOWN_MARK else found,
             f"{where}: {_path(loc)}: expected {expected}, found the {value.type} parameter "
             f"'{value}'", hint=f"pass a parameter of the right type, not '{value}'")
+    boolean = "boolean" in expected
     hint = ""
-    if isinstance(value, str) and value.lower() in ("yes", "no", "on", "off", "y", "n"):
-        hint = f"write {'true' if value.lower() in ('yes', 'on', 'y') else 'false'}"
+    if boolean and isinstance(value, str) and value.lower() in ("yes", "no", "on", "off"):
+        hint = f"write {'true' if value.lower() in ('yes', 'on') else 'false'}"
+    elif boolean:
+        hint = "write true or false"
     elif isinstance(value, str):
-        hint = _unit_hint(loc, value) or "write the value without quotes"
-    elif isinstance(value, bool) or "boolean" in expected:
-        hint = "write true or false" if "boolean" in expected else "write a number"
-    kind = "the text" if isinstance(value, str) else type(value).__name__
+        number = re.fullmatch(r"\s*[-+]?[0-9.]+([eE][-+]?[0-9]+)?\s*", value)
+        hint = _unit_hint(loc, value) or (f"write {value.strip()} without quotes" if number
+                                          else f"write {expected}")
+    else:
+        hint = f"write {expected}"
+    if isinstance(value, bool):
+        kind, value = "the boolean", str(value).lower()
+        shown = value
+    else:
+        kind = "the text" if isinstance(value, str) else type(value).__name__
+        shown = _describe(value)
     return Diagnostic(
         fallback if fallback is not None and found == UNKNOWN_MARK else found,
-        f"{where}: {_path(loc)}: expected {expected}, found {kind} {_describe(value)}",
-        hint=hint,
+        f"{where}: {_path(loc)}: expected {expected}, found {kind} {shown}", hint=hint,
     )
+
+
+def _at(data: Any, loc: Loc) -> Any:
+    for part in loc:
+        data = data[part]
+    return data
 
 
 def validate(
@@ -238,7 +265,8 @@ def validate(
         return None
     original = data
     data, free = _stand_ins(data)
-    strict = strict_problems(model, data)
+    unchecked = {loc for loc in free if _at(original, loc).type == "any"}
+    strict = [(loc, e) for loc, e in strict_problems(model, data) if loc not in unchecked]
     refused = {loc for loc, _ in strict}
     for loc, expected in strict:
         report(_strict_diagnostic(data, loc, expected, where, mark, original if loc in free
@@ -247,7 +275,8 @@ def validate(
         validated = model.model_validate(data, context=context)
     except ValidationError as error:
         kept = [item for item in error.errors(include_url=False)
-                if tuple(item["loc"]) not in refused
+                if tuple(item["loc"]) not in refused and not (strict and not item["loc"])
+                and tuple(item["loc"]) not in unchecked
                 and (tuple(item["loc"]) not in free or item["type"] not in _VALUE_ERRORS)]
         for diagnostic in diagnostics_from(error, model, data, where, mark, kept):
             report(diagnostic)
