@@ -1,0 +1,16 @@
+# expect: 16:67 parameters of 'apply_fold': press_force_n: expected a number, found the point parameter '${bring}'
+# schema: accepts
+schema: paperhand/library@1
+description: two folds
+macros:
+  fold_twice:
+    doc: turn a corner up and fold it
+    params:
+      bring: {type: point}
+      onto: {type: point}
+      force_n: {type: number, default: 3.0}
+    steps:
+      - do: turning_up
+        with: {bring: "${bring}", onto: "${onto}"}
+      - do: apply_fold
+        with: {bring: "${bring}", onto: "${onto}", press_force_n: "${bring}"}

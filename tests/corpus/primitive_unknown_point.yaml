@@ -1,0 +1,22 @@
+# expect: 19:19 parameters of 'turning_up': bring: unknown point 'E'; choose one of: A, B, C, D, M
+# schema: accepts
+schema: paperhand/task@1
+name: corpus
+robot: dual-arm
+world: {name: origami-table, with: {fold: [C, A]}}
+sheet:
+  size_mm: [150, 150]
+  points: {A: [0, 0], B: [150, 0], C: [150, 150], D: [0, 150], M: {midpoint: [A, B]}}
+  markers: {A: orange, B: green, C: yellow, D: purple}
+include: ["paperhand:folds.yaml"]
+params:
+  timeout_s: {type: number, default: 300}
+steps:
+  - do: valley_fold
+    with: {bring: C, onto: A}
+    retry: 1
+  - do: turning_up
+    with: {bring: E, onto: A, holders_leave: true}
+success:
+  - {coincide: [C, A], within_mm: 5, in_plane: false}
+timeout_s: "${timeout_s}"
