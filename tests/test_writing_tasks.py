@@ -1,0 +1,157 @@
+"""Mistakes caught before a run, and what the views show: the defects of writing tasks that
+the corpus (``test_corpus.py``) cannot express as one file with one error."""
+
+from __future__ import annotations
+
+import json
+
+import doubles
+import pytest
+from _trace_double import ScriptedHand, sample_tree
+from typer.testing import CliRunner
+
+import paperhand.session
+from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.registry import specs
+from paperhand.cli import app
+from paperhand.primitive_docs import describe_all, print_table
+from paperhand.robots.registry import ROBOTS
+from paperhand.run_command import EXIT
+from paperhand.sheet import SheetSpec
+from paperhand.tasks.compiler import compile_task
+from paperhand.tasks.diagnostics import TaskFileError
+from paperhand.tasks.runner import run_tree
+from paperhand.tasks.typed_values import parse_override
+from paperhand.tree_views import render_tree
+from paperhand.views.video import VideoWriter
+
+PARAMETRISED = """\
+params:
+  n: {type: integer, default: 2}
+  speed: {type: number, default: 1.5}
+steps:
+  - do: t_work
+    with: {duration_s: "${speed}"}
+  - repeat: [{do: t_work}]
+    count: "${n}"
+"""
+
+
+@pytest.fixture
+def cli(monkeypatch):
+    monkeypatch.setattr(paperhand.session, "default_catalog", doubles.double_catalog)
+    runner = CliRunner()
+    return lambda *args: runner.invoke(app, list(args))
+
+
+@pytest.mark.parametrize("text", ["1e9", "2.5e-3", ".5", "-3", "7"])
+def test_set_takes_every_yaml_or_json_number(text):
+    assert parse_override("number", text) == float(text)
+
+
+def test_set_booleans_are_only_true_and_false():
+    assert parse_override("boolean", "true") is True
+    assert parse_override("boolean", "yes") == "yes"
+
+
+def test_a_bad_set_value_gives_one_error(write, load):
+    path = write(PARAMETRISED)
+    with pytest.raises(TaskFileError) as caught:
+        load(path, {"n": "abc"})
+    messages = [d.message for d in caught.value.diagnostics]
+    assert messages == ["task parameter 'n' (--set n=abc): expected an integer, found the text "
+                        "'abc'"]
+
+
+def test_set_with_an_exponent_is_accepted(write, load):
+    graph = load(write(PARAMETRISED), {"speed": "1e1"})
+    assert graph.params["speed"] == 10.0
+
+
+def test_a_failed_include_adds_no_unknown_macro_error(write, load):
+    path = write('include: [missing.yaml]\nsteps: [{do: some_macro}]\n')
+    with pytest.raises(TaskFileError) as caught:
+        load(path)
+    assert [d.message for d in caught.value.diagnostics] == [
+        "included file not found: missing.yaml"]
+
+
+def test_an_unknown_camera_on_the_command_line_is_invalid_input(tmp_path):
+    context = RunContext(robot=ScriptedHand(), sheet=SheetSpec.square())
+    outcome = run_tree(sample_tree(), context, 10.0, "sample",
+                       [VideoWriter(tmp_path / "v.mp4", "side")])
+    assert outcome.status == "INVALID" and "no camera 'side'" in outcome.reason
+    assert EXIT[outcome.status] == 2
+
+
+def test_run_refuses_a_non_empty_out_folder_unless_forced(cli, tmp_path, write):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "trace.jsonl").write_text("old\n")
+    path = write("steps: [{do: t_work}]\n")
+    result = cli("run", str(path), "--out", str(out))
+    assert result.exit_code == 2
+    assert "is not empty (trace.jsonl)" in result.output and "--force" in result.output
+    assert (out / "trace.jsonl").exists()
+    result = cli("run", str(path), "--out", str(out), "--force")
+    assert not (out / "trace.jsonl").exists()
+    assert json.loads((out / "result.json").read_text())["status"] == "ERROR"
+
+
+def test_version():
+    result = CliRunner().invoke(app, ["--version"])
+    assert result.exit_code == 0 and result.output.startswith("paperhand ")
+
+
+def test_validate_suggests_a_shipped_task_name():
+    result = CliRunner().invoke(app, ["validate", "valey-fold"])
+    assert result.exit_code == 2 and "did you mean 'valley-fold'?" in result.output
+
+
+def test_dot_quotes_every_name_and_keeps_equal_names_apart(write, load):
+    path = write("""\
+        steps:
+          - {do: t_work, name: "a: b"}
+          - {do: t_work, name: "a: b"}
+          - {do: t_work, name: 'say "hi"'}
+        """)
+    dot = render_tree(compile_task(load(path)), "dot")
+    assert dot.count('[label="a: b"') == 2
+    assert '[label="say \\"hi\\""' in dot
+    edges = [line for line in dot.splitlines() if "->" in line]
+    assert all(line.split(" -> ")[0] != line.split(" -> ")[1].rstrip(";") for line in edges)
+
+
+def test_ascii_format_is_pure_ascii(write, load):
+    path = write("""\
+        steps:
+          - repeat: [{do: t_work, name: "µ ≤ 3 → done"}]
+            count: 2
+        """)
+    text = render_tree(compile_task(load(path)), "ascii")
+    assert text.isascii()
+    assert "x2" in text and "u <= 3 -> done" in text
+
+
+def test_primitives_table_keeps_units_in_brackets():
+    from rich.console import Console
+
+    console = Console(record=True, width=400)
+    print_table(console)
+    text = console.export_text()
+    assert "[mm]" in text and "[deg/s]" in text
+
+
+def test_primitives_say_which_robots_implement_them():
+    described = {entry["name"]: entry for entry in describe_all()}
+    for name, spec in specs().items():
+        robots = [r for r in ROBOTS if not spec.robots or r in spec.robots]
+        assert described[name]["implemented_on"] == (robots if spec.implemented else [])
+    turning_up = next(p for p in described["turning_up"]["params"] if p["name"] == "speed_deg_s")
+    assert turning_up["unit"] == "deg/s"
+
+
+def test_unimplemented_primitives_are_declared_by_their_behaviour():
+    not_written = {n for n, s in specs().items() if not s.implemented}
+    assert not_written == {n for n, s in specs().items()
+                           if not getattr(s.behaviour, "implemented", True)}
