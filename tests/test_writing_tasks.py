@@ -4,6 +4,8 @@ the corpus (``test_corpus.py``) cannot express as one file with one error."""
 from __future__ import annotations
 
 import json
+import re
+from pathlib import Path
 
 import doubles
 import pytest
@@ -13,6 +15,7 @@ from typer.testing import CliRunner
 import paperhand.session
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.registry import specs
+from paperhand.catalog import default_catalog
 from paperhand.cli import app
 from paperhand.primitive_docs import describe_all, print_table
 from paperhand.robots.registry import ROBOTS
@@ -20,6 +23,8 @@ from paperhand.run_command import EXIT
 from paperhand.sheet import SheetSpec
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.diagnostics import TaskFileError
+from paperhand.tasks.library_check import validate_file
+from paperhand.tasks.load import load_task
 from paperhand.tasks.runner import run_tree
 from paperhand.tasks.typed_values import parse_override
 from paperhand.tree_views import render_tree
@@ -155,3 +160,24 @@ def test_unimplemented_primitives_are_declared_by_their_behaviour():
     not_written = {n for n, s in specs().items() if not s.implemented}
     assert not_written == {n for n, s in specs().items()
                            if not getattr(s.behaviour, "implemented", True)}
+
+
+def _readme_tour() -> tuple[str, str]:
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    tour = readme.split("## A five-minute tour", 1)[1]
+    task = tour.split("```yaml\n", 1)[1].split("```", 1)[0]
+    claim = re.search(r"`(my-fold\.yaml:\d+:\d+: error: [^`]+)`", tour)
+    assert claim
+    return task, claim[1]
+
+
+def test_the_readme_tour_validates_and_its_typo_error_is_where_it_says(tmp_path, monkeypatch):
+    task, claim = _readme_tour()
+    monkeypatch.chdir(tmp_path)
+    Path("my-fold.yaml").write_text(task, encoding="utf-8")
+    assert validate_file(Path("my-fold.yaml")) == "task"
+    assert load_task(Path("my-fold.yaml"), default_catalog()).timeout_s >= 145
+    Path("my-fold.yaml").write_text(task.replace("do: valley_fold", "do: valey_fold"))
+    with pytest.raises(TaskFileError) as caught:
+        validate_file(Path("my-fold.yaml"))
+    assert [str(d).splitlines()[0] for d in caught.value.diagnostics] == [claim]

@@ -130,9 +130,12 @@ def _task_params(doc: YMap, overrides: dict[str, str], report: _Collector) -> di
                 failed.add(name)
     for name in overrides:
         if name not in declared and name not in failed:
+            close = did_you_mean(name, declared)
             report(Diagnostic(where, f"--set {name}=...: the task has no parameter '{name}'",
                               expected=", ".join(declared) or "no parameters",
-                              hint=did_you_mean(name, declared)))
+                              hint=close if close.startswith("did you") else
+                              f"declare it: `params: {{{name}: {{type: number, default: ...}}}}`"
+                              f", and write \"${{{name}}}\" where its value goes"))
     bindings = {name: Bound(Free.unknown(name), where) for name in failed}
     for name, decl in declared.items():
         mark = raw.value_marks.get(name, where)
