@@ -10,6 +10,7 @@ from pathlib import Path
 import doubles
 import pytest
 from _trace_double import ScriptedHand, sample_tree
+from pydantic import Field
 from typer.testing import CliRunner
 
 import paperhand.session
@@ -17,16 +18,18 @@ from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.registry import specs
 from paperhand.catalog import default_catalog
 from paperhand.cli import app
+from paperhand.params import Params, PointName
 from paperhand.primitive_docs import describe_all, print_table
 from paperhand.robots.registry import ROBOTS
 from paperhand.run_command import EXIT
 from paperhand.sheet import SheetSpec
 from paperhand.tasks.compiler import compile_task
-from paperhand.tasks.diagnostics import TaskFileError
+from paperhand.tasks.diagnostics import Mark, TaskFileError
 from paperhand.tasks.library_check import validate_file
 from paperhand.tasks.load import load_task
 from paperhand.tasks.runner import run_tree
 from paperhand.tasks.typed_values import parse_override
+from paperhand.tasks.world_points import check_world_points, point_fields
 from paperhand.tree_views import render_tree
 from paperhand.views.video import VideoWriter
 
@@ -181,3 +184,18 @@ def test_the_readme_tour_validates_and_its_typo_error_is_where_it_says(tmp_path,
     with pytest.raises(TaskFileError) as caught:
         validate_file(Path("my-fold.yaml"))
     assert [str(d).splitlines()[0] for d in caught.value.diagnostics] == [claim]
+
+
+def test_world_parameters_that_name_points_are_read_from_the_model():
+    class Params_(Params):
+        pair: tuple[PointName, PointName] = ("X", "Y")
+        many: list[PointName] = Field(default_factory=list)
+        label: str = "Z"
+        count: int = 1
+
+    assert dict(point_fields(Params_)) == {"pair": ["X", "Y"], "many": None}
+    found: list[str] = []
+    check_world_points(Params_, {}, {"X", "P"}, "w", Mark("t.yaml", 4, 1),
+                       lambda d: found.append(f"{d.mark}: {d.message}"))
+    assert found == ["t.yaml:4:1: world 'w': parameter 'pair' defaults to [X, Y], but the sheet "
+                     "has no point 'Y'"]

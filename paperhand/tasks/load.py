@@ -33,6 +33,7 @@ from paperhand.tasks.source import YMap, load_file
 from paperhand.tasks.substitute import Bound, Free, substitute
 from paperhand.tasks.typed_values import a, parse_override, type_error
 from paperhand.tasks.validation import validate
+from paperhand.tasks.world_points import check_world_points
 
 LIBRARY_DIR = Path(__file__).parent / "library"
 LIBRARY_PREFIX = "paperhand:"
@@ -220,7 +221,10 @@ def _world(doc: YMap, catalog: Catalog, robot: str, context: dict[str, Any],
         report(Diagnostic(mark, f"world '{name}' provides robot '{info.robot}', not '{robot}'",
                           hint=f"set `robot: {info.robot}` or choose another world"))
     params = raw.get("with", {})
-    return validate(info.params, params, f"parameters of world '{name}'", report, context,
+    if context["points"] is not None:
+        check_world_points(info.params, params, context["points"], str(name), mark, report)
+    names_checked = {**context, "points": None, "markers": None}
+    return validate(info.params, params, f"parameters of world '{name}'", report, names_checked,
                     mark=raw.value_marks.get("with", raw.mark))
 
 

@@ -1,4 +1,4 @@
-# expect: 6:47 parameters of world 'origami-table': fold.1: unknown point 'E'; choose one of: A, B, C, D, M
+# expect: 6:47 parameter 'fold' of world 'origami-table' names unknown point 'E'
 # schema: accepts
 schema: paperhand/task@1
 name: corpus
