@@ -107,7 +107,7 @@ def tree(
 
     graph = _load_or_die(task, overrides)
     try:
-        text = render_tree(compile_task(graph), format)
+        text = render_tree(compile_task(graph), format, graph.timeout_s)
     except ValueError as error:
         die(str(error))
     if output is None:

@@ -61,8 +61,11 @@ def text_tree(root: py_trees.behaviour.Behaviour, symbols: dict[str, str],
     return "\n".join(lines)
 
 
-def render_tree(tree: py_trees.trees.BehaviourTree, format: str) -> str | bytes:
-    """The tree in ``format``; raises ValueError with a fix for unknown or unavailable formats."""
+def render_tree(tree: py_trees.trees.BehaviourTree, format: str,
+                timeout_s: float | None = None) -> str | bytes:
+    """The tree in ``format``; raises ValueError with a fix for unknown or unavailable formats.
+
+    ``timeout_s``: the task's own bound, which the BehaviorTree.CPP export carries."""
     root = tree.root
     if format == "unicode":
         return text_tree(root, _UNICODE)
@@ -72,7 +75,7 @@ def render_tree(tree: py_trees.trees.BehaviourTree, format: str) -> str | bytes:
         from paperhand.behaviours.registry import specs
         from paperhand.views.btcpp import to_btcpp_xml
 
-        return to_btcpp_xml(tree, specs())
+        return to_btcpp_xml(tree, specs(), timeout_s)
     if format in ("dot", "svg", "png"):
         dot = dot_source(root)
         if format == "dot":

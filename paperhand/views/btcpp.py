@@ -8,11 +8,16 @@
 | ``Guard`` (condition re-checked every tick) | ``ReactiveSequence`` |
 | ``Retry`` / ``SimTimeout`` / ``Inverter``, ``Not`` | ``RetryUntilSuccessful`` / ``Timeout`` / ``Inverter`` |
 | ``All`` / ``Any`` | ``Sequence`` / ``Fallback`` |
-| ``RepeatUntil`` | ``RepeatUntil`` (a Control node declared in the model) |
+| ``RepeatUntil`` | ``RepeatUntil`` (a Control node declared in the model, ports ``count`` and
+``max_iterations``, ``count="0"`` meaning until its condition) |
 | primitive / condition | ``Action`` / ``Condition``, ID = YAML name, ports = parameters |
+| the task's ``timeout_s`` | a root ``Timeout`` (BehaviorTree.CPP's counts wall-clock time, the
+task's robot time) |
 
-Port values are written as BehaviorTree.CPP strings: lists joined with ``;``, booleans as
-``true``/``false``.
+Port values are written as BehaviorTree.CPP strings: lists joined with ``;`` and typed as
+``std::vector<...>``, booleans as ``true``/``false``. Every port of the model has a default or
+is set on every instance (a required parameter); an optional parameter without a default
+(``at_least: null``) is a ``std::string`` whose empty default means unset. The model lists the nodes that the tree uses.
 """
 
 from __future__ import annotations
@@ -58,12 +63,17 @@ def _port_type(annotation: Any) -> str:
     if annotation in PORT_TYPES:
         return PORT_TYPES[annotation]
     origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
     if origin is typing.Annotated:
-        return _port_type(typing.get_args(annotation)[0])
+        return _port_type(args[0])
     if origin in (typing.Union, types.UnionType):
-        options = [arg for arg in typing.get_args(annotation) if arg is not type(None)]
+        options = [arg for arg in args if arg is not type(None)]
         if len(options) == 1:
             return _port_type(options[0])
+    if origin in (tuple, list) and args:
+        items = {_port_type(arg) for arg in args if arg is not Ellipsis}
+        if len(items) == 1 and (item := items.pop()) in PORT_TYPES.values():
+            return f"std::vector<{item}>"
     return "std::string"
 
 
@@ -78,11 +88,21 @@ def _model_entry(spec: NodeSpec) -> ET.Element:
     for field_name, field in spec.params.model_fields.items():
         port = ET.SubElement(entry, "input_port", name=port_name(field_name),
                              type=_port_type(field.annotation))
-        default = None if field.is_required() else field.get_default(call_default_factory=True)
-        if default is not None:
+        description = _port_description(field)
+        if field.is_required():
+            pass  # no default: every instance sets it, as the task language requires
+        elif (default := field.get_default(call_default_factory=True)) is None:
+            port.set("type", "std::string")
+            port.set("default", "")
+            description = f"{description} (empty: unset)".strip()
+        else:
             port.set("default", port_value(json.loads(json.dumps(default, default=str))))
-        port.text = _port_description(field) or None
+        port.text = description or None
     return entry
+
+
+REPEAT_PORTS = {"count": ("0", "iterations; 0: until the condition (the last child) holds"),
+                "max_iterations": ("1000", "bound on the iterations")}
 
 
 class _Exporter:
@@ -91,6 +111,7 @@ class _Exporter:
         for spec in specs.values():
             self.by_class.setdefault(spec.behaviour, spec)
         self.custom: dict[str, ET.Element] = {}
+        self.used: dict[str, NodeSpec] = {}
 
     def element(self, node: py_trees.behaviour.Behaviour) -> ET.Element:
         spec = self.by_class.get(type(node))
@@ -103,6 +124,7 @@ class _Exporter:
         return element
 
     def _leaf(self, node: py_trees.behaviour.Behaviour, spec: NodeSpec) -> ET.Element:
+        self.used.setdefault(spec.name, spec)
         element = ET.Element(spec.name, name=node.name)
         params = getattr(node, "params", None)
         values = params.model_dump(mode="json") if params is not None else {}
@@ -125,9 +147,7 @@ class _Exporter:
         if isinstance(node, py_trees.decorators.Retry):
             return "RetryUntilSuccessful", {"num_attempts": str(node.num_failures)}
         if isinstance(node, RepeatUntil):
-            ports = {"max_iterations": str(node.max_iterations)}
-            if node.count is not None:
-                ports["count"] = str(node.count)
+            ports = {"count": str(node.count or 0), "max_iterations": str(node.max_iterations)}
             return self._declared("Control", "RepeatUntil", ports)
         if isinstance(node, py_trees.composites.Sequence):
             return ("Sequence" if node.memory else "ReactiveSequence"), {}
@@ -143,27 +163,38 @@ class _Exporter:
         return self._declared("Action", type(node).__name__, {})
 
     def _declared(self, kind: str, node_id: str, ports: dict[str, str]) -> tuple[str, dict]:
-        """A node type BehaviorTree.CPP does not ship: used by ID, declared in the model."""
-        entry = self.custom.setdefault(node_id, ET.Element(kind, ID=node_id))
-        declared = {port.get("name") for port in entry}
-        for port in ports:
-            if port not in declared:
-                ET.SubElement(entry, "input_port", name=port, type="std::string")
+        """A node type BehaviorTree.CPP does not ship: used by ID, declared in the model with
+        one fixed list of ports."""
+        if node_id not in self.custom:
+            entry = self.custom[node_id] = ET.Element(kind, ID=node_id)
+            fixed = REPEAT_PORTS if node_id == "RepeatUntil" else {}
+            for port, (default, text) in fixed.items():
+                element = ET.SubElement(entry, "input_port", name=port, type="int",
+                                        default=default)
+                element.text = text
         return node_id, ports
 
 
 def to_btcpp_xml(
     tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour,
     specs: Mapping[str, NodeSpec],
+    timeout_s: float | None = None,
 ) -> str:
-    """The tree as a BehaviorTree.CPP v4 document; ``specs`` fill the TreeNodesModel."""
+    """The tree as a BehaviorTree.CPP v4 document; the TreeNodesModel holds the ``specs`` the
+    tree uses. ``timeout_s``: the task's bound, exported as a root ``Timeout``."""
     root = root_of(tree)
     exporter = _Exporter(specs)
     document = ET.Element("root", BTCPP_format="4", main_tree_to_execute=root.name)
     behaviour_tree = ET.SubElement(document, "BehaviorTree", ID=root.name)
-    behaviour_tree.append(exporter.element(root))
+    body = exporter.element(root)
+    if timeout_s is not None:
+        bound = ET.SubElement(behaviour_tree, "Timeout", name=f"task timeout {timeout_s:g}s",
+                              msec=str(round(timeout_s * 1000)))
+        bound.append(body)
+    else:
+        behaviour_tree.append(body)
     model = ET.SubElement(document, "TreeNodesModel")
-    for spec in specs.values():
+    for spec in sorted(exporter.used.values(), key=lambda s: s.name):
         model.append(_model_entry(spec))
     for entry in exporter.custom.values():
         model.append(entry)
