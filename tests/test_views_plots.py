@@ -5,8 +5,9 @@ from __future__ import annotations
 import matplotlib.image
 from _trace_double import ScriptedHand, run, sample_tree
 
+from paperhand.trace.reader import read_trace
 from paperhand.trace.writer import TraceWriter
-from paperhand.views.plots import plot_run
+from paperhand.views.plots import FIGURES, plot_run
 
 
 def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):
@@ -30,3 +31,15 @@ def test_plots_of_a_time_window(tmp_path):
     paths = plot_run(tmp_path, tmp_path / "window", window_s=(0.0, 0.2))
     assert "corner_distance.png" not in {path.name for path in paths}
     assert len(paths) == 4
+
+
+def test_titles_cite_a_paper_only_for_a_run_of_the_robot_it_used(tmp_path):
+    run(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)])
+    trace = read_trace(tmp_path)
+    for robot, cited, other in (("senoo-hand", "Senoo", "Namiki"), ("dual-arm", "Namiki", "Senoo"),
+                                ("scripted-hand", None, None)):
+        trace.header["robot"] = robot
+        titles = " ".join(axis.get_title() for draw in FIGURES.values()
+                          if (figure := draw(trace)) is not None for axis in figure.axes)
+        assert other is None or other not in titles
+        assert (cited in titles) if cited else ("Senoo" not in titles and "Namiki" not in titles)

@@ -63,13 +63,13 @@ def _fingertip_y(trace: Trace) -> Figure | None:
             axis.step(trace.times, values, where="post", label=name)
         axis.set_ylabel("sheets / overlap")
         axis.legend(loc="upper right", fontsize="small")
-        axis.set_title("Overlap detection (Senoo Fig. 10)")
+        axis.set_title("Overlap detection" + _cite(trace, "senoo-hand", "Fig. 10"))
     axis = axes[-1, 0]
     for name in trace.fingertips:
         axis.plot(trace.times, trace.fingertip(name)[0][:, 1] * 1000, label=name)
     axis.set_xlabel("time [s]")
     axis.set_ylabel("fingertip y [mm]")
-    axis.set_title("Fingertip y over time (Senoo Fig. 11)")
+    axis.set_title("Fingertip y over time" + _cite(trace, "senoo-hand", "Fig. 11"))
     axis.legend(loc="upper right", fontsize="small")
     return figure
 
@@ -86,7 +86,7 @@ def _fingertip_xy(trace: Trace) -> Figure | None:
         axis.set_aspect("equal", adjustable="datalim")
         axis.set_xlabel("x [mm]")
         axis.set_ylabel("y [mm]")
-        axis.set_title(f"{name}: x–y path (Senoo Fig. 12)")
+        axis.set_title(f"{name}: x–y path" + _cite(trace, "senoo-hand", "Fig. 12"))
         axis.legend(fontsize="small")
     return figure
 
@@ -110,11 +110,22 @@ def _force_z(trace: Trace) -> Figure | None:
         position_axis.set_ylabel("position z [mm]")
         force_axis.legend(fontsize="small")
         position_axis.legend(fontsize="small")
-    axes[0, 0].set_title("Fingertip force along z (Namiki Fig. 10 a–b)")
-    axes[0, 1].set_title("Fingertip position along z (Namiki Fig. 10 c–d)")
+    axes[0, 0].set_title("Fingertip force along z" + _cite(trace, "dual-arm", "Fig. 10 a–b"))
+    axes[0, 1].set_title("Fingertip position along z" + _cite(trace, "dual-arm", "Fig. 10 c–d"))
     axes[-1, 0].set_xlabel("time [s]")
     axes[-1, 1].set_xlabel("time [s]")
     return figure
+
+
+PAPERS = {"senoo-hand": "Senoo et al. 2024", "dual-arm": "Namiki & Yokosawa 2021"}
+"""The paper whose figures a robot's runs reproduce."""
+
+
+def _cite(trace: Trace, robot: str, figure: str) -> str:
+    """`` (Senoo et al. 2024, Fig. 11)`` for a run of the robot that paper used, else ""."""
+    if trace.header.get("robot") != robot:
+        return ""
+    return f" ({PAPERS[robot]}, {figure})"
 
 
 def _panels(trace: Trace, names: list[str], title: str) -> Figure | None:
