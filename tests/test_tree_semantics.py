@@ -182,7 +182,7 @@ def test_task_timeout_ends_the_run(write, load):
           - {do: t_work, with: {duration_s: 10}}
         """, timeout_s=0.5)
     assert outcome.status == "FAILURE"
-    assert "task timeout_s of 0.5 s reached" in outcome.reason
+    assert "task timeout_s of 0.5 s reached while running t_work[work]" in outcome.reason
 
 
 def test_success_block_is_checked_last(write, load):

@@ -71,6 +71,12 @@ def _failure_reason(tree: py_trees.trees.BehaviourTree) -> str:
     return reason
 
 
+def _running_leaves(root: py_trees.behaviour.Behaviour) -> list[str]:
+    """The running nodes that have no running child: what the robot was doing."""
+    return [node.name for node in root.iterate() if node.status == Status.RUNNING
+            and not any(child.status == Status.RUNNING for child in node.children)]
+
+
 def run_tree(
     tree: py_trees.trees.BehaviourTree,
     context: RunContext,
@@ -106,8 +112,11 @@ def run_tree(
                 status, reason = "FAILURE", _failure_reason(tree)
                 break
             if robot.time_s >= timeout_s:
+                running = _running_leaves(tree.root)
                 tree.root.stop(Status.INVALID)
                 status, reason = "FAILURE", f"task timeout_s of {timeout_s:g} s reached"
+                if running:
+                    reason += f" while running {' | '.join(running)}"
                 break
             robot.advance()
     except ObserverRefused as refusal:
