@@ -180,6 +180,8 @@ def run(
     video_camera: Annotated[str | None, typer.Option(help="camera for --video")] = None,
     video_fps: Annotated[float, typer.Option(help="frames per simulated second")] = 30.0,
     force: Annotated[bool, typer.Option("--force", help="clear a non-empty --out folder")] = False,
+    timeout: Annotated[float | None, typer.Option(
+        "--timeout", min=0.001, help="bound on robot time, s (replaces timeout_s)")] = None,
 ) -> None:
     """Run a task in its simulated world and write OUT/result.json.
 
@@ -191,7 +193,8 @@ def run(
     if problem:
         die(problem)
     code = run_command(task, seed, out_dir, _overrides(overrides or []), trace=trace, live=live,
-                       video=video, video_camera=video_camera, video_fps=video_fps)
+                       video=video, video_camera=video_camera, video_fps=video_fps,
+                       timeout_s=timeout)
     raise typer.Exit(code)
 
 

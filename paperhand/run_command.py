@@ -89,6 +89,7 @@ def prepare_out_dir(out_dir: Path | None, force: bool) -> str:
 def run_command(
     task: str, seed: int, out_dir: Path | None, overrides: dict[str, str], *, trace: bool,
     live: bool, video: Path | None, video_camera: str | None, video_fps: float,
+    timeout_s: float | None = None,
 ) -> int:
     from paperhand.session import TaskNotFound, base_result, load, run, write_result
 
@@ -109,10 +110,11 @@ def run_command(
         err.print(f"writing to {directory}", markup=False)
 
     def factory(folder: Path) -> list[RunObserver]:
-        return _observers(folder, graph.timeout_s, err, trace=trace, live=live, video=video,
+        bound = graph.timeout_s if timeout_s is None else timeout_s
+        return _observers(folder, bound, err, trace=trace, live=live, video=video,
                           video_camera=video_camera, video_fps=video_fps)
 
-    result = run(task, seed, directory, overrides, observers=factory)
+    result = run(task, seed, directory, overrides, observers=factory, timeout_s=timeout_s)
     out.print(summary_table(result))
     err.print(f"result: {directory / 'result.json'}", markup=False)
     return EXIT.get(result["status"], 3)

@@ -81,8 +81,11 @@ def run(
     out_dir: Path | None = None,
     overrides: Mapping[str, str] | None = None,
     observers: ObserverFactory | None = None,
+    timeout_s: float | None = None,
 ) -> dict[str, Any]:
-    """Run ``task`` once; returns the result and writes it to ``out_dir/result.json``."""
+    """Run ``task`` once; returns the result and writes it to ``out_dir/result.json``.
+
+    ``timeout_s`` replaces the task's own bound on robot time."""
     wall_start = time.perf_counter()
     try:
         graph = load(task, overrides)
@@ -107,7 +110,8 @@ def run(
         context = RunContext(robot=world.robot, sheet=graph.sheet,
                              rng=np.random.default_rng(seed))
         watchers = list(observers(out_dir) if observers and out_dir is not None else ())
-        outcome = run_tree(tree, context, graph.timeout_s, graph.name, watchers)
+        bound = graph.timeout_s if timeout_s is None else timeout_s
+        outcome = run_tree(tree, context, bound, graph.name, watchers)
         result.update(status=outcome.status, reason=outcome.reason, sim_time_s=outcome.sim_time_s,
                       ticks=outcome.ticks, primitive_durations_s=outcome.durations_s)
         result["metrics"] = {**context.signals, **_safe_metrics(world)}

@@ -199,3 +199,21 @@ def test_world_parameters_that_name_points_are_read_from_the_model():
                        lambda d: found.append(f"{d.mark}: {d.message}"))
     assert found == ["t.yaml:4:1: world 'w': parameter 'pair' defaults to [X, Y], but the sheet "
                      "has no point 'Y'"]
+
+
+def test_run_timeout_bounds_any_task_and_names_what_was_running(tmp_path):
+    result = CliRunner().invoke(app, ["run", "sheet-separation", "--timeout", "0.05",
+                                      "--out", str(tmp_path / "out")])
+    assert result.exit_code == 1, result.output
+    written = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert written["reason"].startswith("task timeout_s of 0.05 s reached while running feed")
+
+
+def test_a_camera_the_robot_lacks_is_exit_2_before_the_run(tmp_path):
+    result = CliRunner().invoke(app, ["run", "sheet-separation", "--timeout", "0.05",
+                                      "--video", str(tmp_path / "v.mp4"), "--video-camera",
+                                      "side", "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    written = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert written["status"] == "INVALID" and "no camera 'side'" in written["reason"]
+    assert written["sim_time_s"] == 0.0
