@@ -69,13 +69,20 @@ Overrides = Annotated[
 @app.command()
 def validate(
     files: Annotated[list[str], typer.Argument(help="task or library files, or shipped task names")],
+    format: Annotated[str, typer.Option("--format", "-f", help="text or json")] = "text",
 ) -> None:
     """Check task files; print every problem with file:line:col.
 
     Example: paperhand validate my_fold.yaml paperhand:folds.yaml squash-fold
     """
+    from paperhand.discover import validate_json
     from paperhand.tasks.library_check import validate_file
     from paperhand.tasks.load import shipped_task
+
+    if format == "json":
+        raise typer.Exit(validate_json(files))
+    if format != "text":
+        die(f"unknown --format '{format}'; choose text or json")
 
     bad = 0
     for file in files:
@@ -94,7 +101,7 @@ def validate(
 def tree(
     task: Annotated[str, typer.Argument(help="task file or shipped task name")],
     format: Annotated[str, typer.Option("--format", "-f",
-                                        help="unicode, ascii, dot, svg, png or btcpp-xml")] = "unicode",
+                                        help="unicode, ascii, dot, svg, png, btcpp-xml or json")] = "unicode",
     output: Annotated[Path | None, typer.Option("-o", "--output", help="write to a file")] = None,
     overrides: Overrides = None,
 ) -> None:
@@ -106,6 +113,11 @@ def tree(
     from paperhand.tree_views import render_tree
 
     graph = _load_or_die(task, overrides)
+    if format == "json":
+        from paperhand.discover import tree_json
+
+        out.print(json.dumps(tree_json(compile_task(graph).root), indent=2), markup=False)
+        return
     try:
         text = render_tree(compile_task(graph), format, graph.timeout_s)
     except ValueError as error:
@@ -121,18 +133,24 @@ def tree(
 
 @app.command()
 def primitives(
+    name: Annotated[str | None, typer.Argument(help="only this primitive or condition")] = None,
     format: Annotated[str, typer.Option("--format", "-f", help="table or json")] = "table",
 ) -> None:
     """List every registered primitive and condition with its parameters.
 
-    Example: paperhand primitives --format json
+    Example: paperhand primitives turning_up --format json
     """
+    from paperhand.behaviours.registry import specs
+    from paperhand.names import did_you_mean
     from paperhand.primitive_docs import describe_all, print_table
 
+    if name is not None and name not in specs():
+        die(f"no primitive or condition '{name}'; {did_you_mean(name, specs())}")
     if format == "json":
-        out.print(json.dumps(describe_all(), indent=2), markup=False)
+        entries = [e for e in describe_all() if name in (None, e["name"])]
+        out.print(json.dumps(entries, indent=2), markup=False)
     elif format == "table":
-        print_table(out)
+        print_table(out, only=name)
     else:
         die(f"unknown --format '{format}'; choose table or json")
 
@@ -157,10 +175,17 @@ def schema(
 
 
 @app.command()
-def tasks() -> None:
+def tasks(
+    format: Annotated[str, typer.Option("--format", "-f", help="text or json")] = "text",
+) -> None:
     """List the shipped tasks (names usable in place of a file)."""
+    from paperhand.discover import tasks_json
     from paperhand.tasks.load import LIBRARY_DIR
     from paperhand.tasks.source import load_file
+
+    if format == "json":
+        out.print(json.dumps(tasks_json(), indent=2), markup=False)
+        return
 
     for path in sorted(LIBRARY_DIR.glob("*.yaml")):
         doc, _ = load_file(path)
@@ -264,6 +289,16 @@ def plot(
         die(str(error))
     for path in paths:
         out.print(str(path), markup=False)
+
+
+def _register_discovery() -> None:
+    from paperhand import discover
+
+    for command in (discover.macros, discover.worlds, discover.show):
+        app.command()(command)
+
+
+_register_discovery()
 
 
 def _load_or_die(task: str, overrides: list[str] | None) -> TaskGraph:

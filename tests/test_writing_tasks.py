@@ -217,3 +217,55 @@ def test_a_camera_the_robot_lacks_is_exit_2_before_the_run(tmp_path):
     written = json.loads((tmp_path / "out" / "result.json").read_text())
     assert written["status"] == "INVALID" and "no camera 'side'" in written["reason"]
     assert written["sim_time_s"] == 0.0
+
+
+def invoke(*args: str):
+    return CliRunner().invoke(app, list(args))
+
+
+def test_macros_lists_shipped_and_included_macros_with_parameters(tmp_path):
+    library = tmp_path / "mine.yaml"
+    library.write_text("schema: paperhand/library@1\nmacros:\n  lift:\n    doc: raise it\n"
+                       "    params: {p: {type: point}}\n    steps: [{do: turning_up, with: "
+                       "{bring: \"${p}\", onto: A}}]\n")
+    task = tmp_path / "task.yaml"
+    task.write_text("schema: paperhand/task@1\ninclude: [mine.yaml]\n")
+    result = invoke("macros", str(task), "--format", "json")
+    assert result.exit_code == 0, result.output
+    entries = {e["name"]: e for e in json.loads(result.output)}
+    assert entries["lift"]["params"] == [{"name": "p", "type": "point", "default": None,
+                                          "doc": ""}]
+    assert {"valley_fold", "two_valley_folds", "squash"} <= set(entries)
+    assert "valley_fold(bring: point, onto: point" in invoke("macros").output
+
+
+def test_worlds_lists_parameters():
+    result = invoke("worlds", "--format", "json")
+    worlds = {w["name"]: w for w in json.loads(result.output)}
+    assert worlds["origami-table"]["robot"] == "dual-arm"
+    assert any(p["name"] == "fold" for p in worlds["origami-table"]["params"])
+
+
+def test_show_prints_a_shipped_task_and_suggests_a_name():
+    assert invoke("show", "valley-fold").output.startswith("schema: paperhand/task@1")
+    result = invoke("show", "valey-fold")
+    assert result.exit_code == 2 and "did you mean 'valley-fold'?" in result.output
+
+
+def test_primitives_of_one_name():
+    entries = json.loads(invoke("primitives", "turning_up", "--format", "json").output)
+    assert [e["name"] for e in entries] == ["turning_up"]
+    assert "did you mean 'turning_up'?" in invoke("primitives", "turnig_up").output
+
+
+def test_json_forms_of_validate_tasks_and_tree():
+    result = invoke("validate", "--format", "json", "valley-fold",
+                    str(Path(__file__).parent / "corpus" / "point_case.yaml"))
+    assert result.exit_code == 2
+    ok, bad = json.loads(result.output)
+    assert ok["ok"] and ok["kind"] == "task"
+    assert [(e["line"], e["col"]) for e in bad["errors"]] == [(16, 19)]
+    names = [t["name"] for t in json.loads(invoke("tasks", "--format", "json").output)]
+    assert "valley-fold" in names
+    tree = json.loads(invoke("tree", "valley-fold", "--format", "json").output)
+    assert tree["name"] == "valley-fold" and tree["children"]
