@@ -97,7 +97,7 @@ def test_tree_formats(cli, tmp_path, write):
     path = write("steps: [{do: t_work, retry: 1}]\n")
     result = cli("tree", str(path), "--format", "ascii")
     assert result.exit_code == 0, result.output
-    assert "retry ×1" in result.output and "t_work[work]" in result.output
+    assert "retry x1" in result.output and "t_work[work]" in result.output
     result = cli("tree", str(path), "--format", "dot", "-o", str(tmp_path / "t.dot"))
     assert result.exit_code == 0
     assert (tmp_path / "t.dot").read_text().startswith("digraph")
