@@ -104,8 +104,10 @@ def tree(
                                         help="unicode, ascii, dot, svg, png, btcpp-xml or json")] = "unicode",
     output: Annotated[Path | None, typer.Option("-o", "--output", help="write to a file")] = None,
     overrides: Overrides = None,
+    depth: Annotated[int | None, typer.Option(min=0, help="text views: levels shown")] = None,
+    collapse: Annotated[bool, typer.Option(help="text views: fold macro calls")] = False,
 ) -> None:
-    """Show the compiled behaviour tree of a task.
+    """Show the compiled behaviour tree of a task, with parameters and bounds.
 
     Example: paperhand tree valley-fold --format svg -o valley.svg
     """
@@ -119,7 +121,7 @@ def tree(
         out.print(json.dumps(tree_json(compile_task(graph).root), indent=2), markup=False)
         return
     try:
-        text = render_tree(compile_task(graph), format, graph.timeout_s)
+        text = render_tree(compile_task(graph), format, graph.timeout_s, depth, collapse)
     except ValueError as error:
         die(str(error))
     if output is None:

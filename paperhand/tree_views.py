@@ -46,31 +46,71 @@ def ascii_text(text: str) -> str:
         "ascii", "replace").decode()
 
 
+def _value(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_value(v) for v in value) + "]"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def details(node: py_trees.behaviour.Behaviour) -> str:
+    """What the name leaves out: the parameters the task set, a loop's bounds."""
+    from paperhand.behaviours.repeat_until import RepeatUntil
+
+    if isinstance(node, RepeatUntil):
+        count = f"count {node.count}, " if node.count is not None else ""
+        return f"  ({count}at most {node.max_iterations})"
+    params = getattr(node, "params", None)
+    fields_set = getattr(params, "model_fields_set", None)
+    if not fields_set:
+        return ""
+    shown = [f"{name}={_value(getattr(params, name))}" for name in type(params).model_fields
+             if name in fields_set]
+    return f"  ({', '.join(shown)})"
+
+
+def is_macro_call(node: py_trees.behaviour.Behaviour) -> bool:
+    """A macro call compiles to a sequence whose steps are named ``CALL / step``."""
+    return bool(node.children) and all(
+        child.name.startswith(f"{node.name} / ") for child in node.children)
+
+
 def text_tree(root: py_trees.behaviour.Behaviour, symbols: dict[str, str],
-              pure_ascii: bool = False) -> str:
-    """py_trees' text view, with symbols for paperhand's own composites too."""
+              pure_ascii: bool = False, depth: int | None = None,
+              collapse: bool = False) -> str:
+    """py_trees' text view, with symbols for paperhand's own composites too, each node's
+    parameters and bounds; ``depth`` levels at most, macro calls folded with ``collapse``."""
     lines: list[str] = []
 
-    def visit(node: py_trees.behaviour.Behaviour, depth: int) -> None:
-        name = ascii_text(node.name) if pure_ascii else node.name
-        lines.append(f"{'    ' * depth}{symbols[_kind(node)]} {name}")
-        for child in node.children:
-            visit(child, depth + 1)
+    def visit(node: py_trees.behaviour.Behaviour, level: int) -> None:
+        text = node.name + details(node)
+        folded = node.children and ((collapse and is_macro_call(node)) or
+                                    (depth is not None and level >= depth))
+        if folded:
+            text += f"  [{sum(1 for _ in node.iterate()) - 1} nodes folded]"
+        text = ascii_text(text) if pure_ascii else text
+        lines.append(f"{'    ' * level}{symbols[_kind(node)]} {text}")
+        if not folded:
+            for child in node.children:
+                visit(child, level + 1)
 
     visit(root, 0)
     return "\n".join(lines)
 
 
 def render_tree(tree: py_trees.trees.BehaviourTree, format: str,
-                timeout_s: float | None = None) -> str | bytes:
+                timeout_s: float | None = None, depth: int | None = None,
+                collapse: bool = False) -> str | bytes:
     """The tree in ``format``; raises ValueError with a fix for unknown or unavailable formats.
 
-    ``timeout_s``: the task's own bound, which the BehaviorTree.CPP export carries."""
+    ``timeout_s``: the task's own bound, which the BehaviorTree.CPP export carries; ``depth``
+    and ``collapse`` fold the text views."""
     root = tree.root
     if format == "unicode":
-        return text_tree(root, _UNICODE)
+        return text_tree(root, _UNICODE, depth=depth, collapse=collapse)
     if format == "ascii":
-        return text_tree(root, _ASCII, pure_ascii=True)
+        return text_tree(root, _ASCII, pure_ascii=True, depth=depth, collapse=collapse)
     if format == "btcpp-xml":
         from paperhand.behaviours.registry import specs
         from paperhand.views.btcpp import to_btcpp_xml
