@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shutil
+import subprocess
 import xml.etree.ElementTree as ET
 
 import py_trees
@@ -123,3 +125,22 @@ def test_repeat_until_has_one_port_list_whatever_the_tree():
     assert ET.tostring(entries[0]) == ET.tostring(entries[1])
     assert {p.get("name"): (p.get("type"), p.get("default")) for p in entries[0]} == {
         "count": ("int", "0"), "max_iterations": ("int", "1000")}
+
+
+@pytest.mark.skipif(shutil.which("xmllint") is None, reason="needs xmllint (libxml2-utils)")
+@pytest.mark.parametrize("task", TASKS)
+def test_every_shipped_task_validates_against_its_btcpp_xsd(task, tmp_path):
+    from btcpp_xsd import btcpp_xsd
+
+    from paperhand.behaviours.registry import specs
+    from paperhand.session import load
+    from paperhand.tasks.compiler import compile_task
+
+    graph = load(task)
+    xml = to_btcpp_xml(compile_task(graph), specs(), graph.timeout_s)
+    (tmp_path / "tree.xml").write_text(xml, encoding="utf-8")
+    (tmp_path / "tree.xsd").write_text(btcpp_xsd(ET.fromstring(xml)), encoding="utf-8")
+    done = subprocess.run(["xmllint", "--noout", "--schema", str(tmp_path / "tree.xsd"),
+                           str(tmp_path / "tree.xml")], capture_output=True, text=True,
+                          check=False)
+    assert done.returncode == 0, done.stderr
