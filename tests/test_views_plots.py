@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import matplotlib.image
 from _trace_double import ScriptedHand, run, sample_tree
 
@@ -43,3 +46,14 @@ def test_titles_cite_a_paper_only_for_a_run_of_the_robot_it_used(tmp_path):
                           if (figure := draw(trace)) is not None for axis in figure.axes)
         assert other is None or other not in titles
         assert (cited in titles) if cited else ("Senoo" not in titles and "Namiki" not in titles)
+
+
+def test_every_signal_the_trace_format_lists_as_published_is_published():
+    root = Path(__file__).parents[1]
+    table = (root / "docs" / "trace-format.md").read_text().split("## Signals in a trace")[1]
+    rows = [line for line in table.split("\n\n", 2)[1].splitlines() if line.startswith("| `")]
+    source = "\n".join(p.read_text() for p in (root / "paperhand" / "behaviours").rglob("*.py"))
+    for row in rows:
+        for name in re.findall(r"`([a-z_]+(?:XY)?[a-z_]*)`", row.split("|")[1]):
+            pattern = re.escape(name).replace("XY", r"\{[^}]+\}\{[^}]+\}")
+            assert re.search(rf"[\"'f]+{pattern}[\"']", source), name

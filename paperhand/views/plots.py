@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from paperhand.trace.reader import Trace, read_trace
 
 COUNT_SIGNALS = ("sheets_past", "sheets_in_view")
-CORNER_PREFIXES = ("corner_",)
+CORNER_PREFIXES = ("corner_", "distance_", "adjust_", "cover_", "fold_seen_")
 MAX_SIGNAL_PANELS = 12
 
 
