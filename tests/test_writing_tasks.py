@@ -279,3 +279,12 @@ def test_tree_shows_parameters_and_bounds_and_folds_macro_calls():
     shallow = invoke("tree", "sheet-separation", "--depth", "1").output.splitlines()
     assert shallow[1].strip().startswith("{⟳} separate sheets  (at most 100)  [")
     assert len(shallow) == 2
+
+
+def test_set_of_an_undeclared_parameter_says_how_to_declare_it(write, load):
+    with pytest.raises(TaskFileError) as caught:
+        load(write("steps: [{do: t_work}]\n"), {"timeout_s": "15"})
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.message == "--set timeout_s=...: the task has no parameter 'timeout_s'"
+    assert "params: {timeout_s: {type: number" in diagnostic.hint
+    assert '"${timeout_s}"' in diagnostic.hint
