@@ -288,3 +288,20 @@ def test_set_of_an_undeclared_parameter_says_how_to_declare_it(write, load):
     assert diagnostic.message == "--set timeout_s=...: the task has no parameter 'timeout_s'"
     assert "params: {timeout_s: {type: number" in diagnostic.hint
     assert '"${timeout_s}"' in diagnostic.hint
+
+
+def test_replay_and_plot_refuse_a_trace_of_another_run(tmp_path):
+    from _trace_double import run as run_double
+
+    from paperhand.trace.writer import TraceWriter
+    from paperhand.views.plots import plot_run
+    from paperhand.views.replay import write_report
+
+    run_double(sample_tree(), ScriptedHand(), [TraceWriter(tmp_path, frame_rate_hz=0)])
+    (tmp_path / "result.json").write_text(json.dumps({"status": "FAILURE"}))
+    with pytest.raises(ValueError, match="belongs to another run"):
+        write_report(tmp_path)
+    with pytest.raises(ValueError, match="belongs to another run"):
+        plot_run(tmp_path)
+    (tmp_path / "result.json").write_text(json.dumps({"status": "SUCCESS"}))
+    assert write_report(tmp_path).is_file()

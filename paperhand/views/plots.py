@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from paperhand.trace.reader import Trace, read_trace
+from paperhand.trace.reader import Trace
+from paperhand.views.run_folder import read_run_trace
 
 COUNT_SIGNALS = ("sheets_past", "sheets_in_view")
 CORNER_PREFIXES = ("corner_", "distance_", "adjust_", "cover_", "fold_seen_")
@@ -158,7 +159,7 @@ def plot_run(run_dir: str | os.PathLike[str],
 
     ``window_s=(9, 13)`` draws only that stretch of robot time (Senoo Fig. 11 shows 9–13 s).
     """
-    trace = read_trace(run_dir)
+    trace = read_run_trace(run_dir)
     target = Path(out_dir) if out_dir is not None else trace.directory / "plots"
     if window_s is not None:
         trace = trace.between(*window_s)

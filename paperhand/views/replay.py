@@ -21,7 +21,8 @@ from typing import Any
 import cv2
 import numpy as np
 
-from paperhand.trace.reader import FrameRef, Trace, read_trace
+from paperhand.trace.reader import FrameRef, Trace
+from paperhand.views.run_folder import read_run_trace
 
 MAX_FRAMES_PER_CAMERA = 240
 FRAME_WIDTH = 320
@@ -217,7 +218,7 @@ def render_report(trace: Trace) -> str:
 def write_report(run_dir: str | os.PathLike[str],
                  out_html: str | os.PathLike[str] | None = None) -> Path:
     """Write the replay of ``RUN_DIR`` to ``out_html`` (default ``RUN_DIR/report.html``)."""
-    trace = read_trace(run_dir)
+    trace = read_run_trace(run_dir)
     path = Path(out_html) if out_html is not None else trace.directory / "report.html"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(render_report(trace), encoding="utf-8")
