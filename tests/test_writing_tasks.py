@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
+from types import SimpleNamespace
 
 import doubles
 import pytest
@@ -305,3 +306,16 @@ def test_replay_and_plot_refuse_a_trace_of_another_run(tmp_path):
         plot_run(tmp_path)
     (tmp_path / "result.json").write_text(json.dumps({"status": "SUCCESS"}))
     assert write_report(tmp_path).is_file()
+
+
+def test_first_failure_of_a_run_that_timed_out_is_where_its_timeout_stopped_it():
+    from paperhand.views.replay import first_failure
+
+    timed = SimpleNamespace(result={"status": "FAILURE", "reason": "task timeout_s reached"},
+                            ticks=100)
+    stopped = [{"tick": 40, "kind": "started"}, {"tick": 99, "kind": "stopped"}]
+    assert first_failure(timed, stopped) == 99
+    assert first_failure(timed, []) == 99
+    assert first_failure(timed, [{"tick": 7, "kind": "failed"}, *stopped]) == 7
+    timed.result = {"status": "SUCCESS"}
+    assert first_failure(timed, stopped) is None

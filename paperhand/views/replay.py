@@ -182,8 +182,21 @@ def _plots(trace: Trace) -> str:
     return "\n".join(plot for plot in plots if plot)
 
 
+def first_failure(trace: Trace, events: list[dict[str, Any]]) -> int | None:
+    """The tick to jump to for "first failure": the first failed node, or for a run that failed
+    without one (its timeout stopped the tree) the first node it stopped, else its last tick."""
+    failed = [e["tick"] for e in events if e["kind"] in ("failed", "FAILURE")]
+    if failed:
+        return min(failed)
+    if (trace.result or {}).get("status") not in ("FAILURE", "ERROR"):
+        return None
+    stopped = [e["tick"] for e in events if e["kind"] == "stopped"]
+    return min(stopped) if stopped else max(trace.ticks - 1, 0)
+
+
 def _page_data(trace: Trace) -> dict[str, Any]:
     depths = _depths(trace.nodes)
+    events = _events(trace)
     return {
         "task": trace.header.get("task", ""),
         "result": trace.result,
@@ -196,7 +209,8 @@ def _page_data(trace: Trace) -> dict[str, Any]:
         "status": trace.status_changes,
         "feedback": trace.feedback_changes,
         "signals": trace.signal_changes,
-        "events": _events(trace),
+        "events": events,
+        "first_failure": first_failure(trace, events),
         "frames": _frames(trace),
     }
 
