@@ -9,6 +9,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import doubles
+import py_trees
 import pytest
 from _trace_double import ScriptedHand, sample_tree
 from pydantic import Field
@@ -319,3 +320,21 @@ def test_first_failure_of_a_run_that_timed_out_is_where_its_timeout_stopped_it()
     assert first_failure(timed, [{"tick": 7, "kind": "failed"}, *stopped]) == 7
     timed.result = {"status": "SUCCESS"}
     assert first_failure(timed, stopped) is None
+
+
+def test_replay_lists_a_childs_end_before_its_parents_in_the_same_tick(tmp_path):
+    from _trace_double import Blocked, BlockedParams
+    from _trace_double import run as run_double
+
+    from paperhand.behaviours.sim_timeout import SimTimeout
+    from paperhand.trace.reader import read_trace
+    from paperhand.trace.writer import TraceWriter
+    from paperhand.views.replay import _events
+
+    root = SimTimeout("bound", Blocked("blocked", BlockedParams(after_s=10.0)), 0.05)
+    run_double(py_trees.trees.BehaviourTree(root), ScriptedHand(),
+               [TraceWriter(tmp_path, frame_rate_hz=0)])
+    events = _events(read_trace(tmp_path))
+    last_tick = max(e["tick"] for e in events)
+    at_end = [e["node"] for e in events if e["tick"] == last_tick]
+    assert at_end.index("blocked") < at_end.index("bound"), events

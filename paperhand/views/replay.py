@@ -99,7 +99,9 @@ def _events(trace: Trace) -> list[dict[str, Any]]:
                 message = _value_before(trace.feedback_changes.get(node_id, []), tick)
                 rows.append({"tick": tick, "t": float(trace.times[tick]), "node": node["name"],
                              "node_id": node_id, "kind": status, "message": message})
-    rows.sort(key=lambda row: (row["tick"], row["node_id"] or ""))
+    depths = _depths(trace.nodes)
+    rows.sort(key=lambda row: (row["tick"], -depths.get(row["node_id"] or "", 0),
+                               row["node_id"] or ""))  # in a tick, children before parents
     return rows[:MAX_EVENTS]
 
 
