@@ -338,3 +338,17 @@ def test_replay_lists_a_childs_end_before_its_parents_in_the_same_tick(tmp_path)
     last_tick = max(e["tick"] for e in events)
     at_end = [e["node"] for e in events if e["tick"] == last_tick]
     assert at_end.index("blocked") < at_end.index("bound"), events
+
+
+def test_a_guard_that_runs_again_drops_the_reason_it_broke_before():
+    from py_trees.behaviours import Running, StatusQueue
+    from py_trees.common import Status
+
+    from paperhand.behaviours.guard import Guard
+
+    condition = StatusQueue("cond", [Status.FAILURE], eventually=Status.SUCCESS)
+    guard = Guard("guarded", condition, Running("body"))
+    guard.tick_once()
+    assert guard.status == Status.FAILURE and guard.feedback_message.startswith("guard broke")
+    guard.tick_once()
+    assert guard.status == Status.RUNNING and "guard broke" not in guard.feedback_message

@@ -31,6 +31,7 @@ class Guard(py_trees.composites.Composite):
             for child in self.children:
                 if child.status != Status.INVALID:
                     child.stop(Status.INVALID)
+            self.feedback_message = ""  # a broken guard's reason belongs to the previous run
             self.initialise()
         self.current_child = self.condition
         yield from self.condition.tick()
