@@ -34,7 +34,8 @@ class ConditionParser:
             return self._leaf(raw, {}, mark, mark)
         if not isinstance(raw, dict) or not raw:
             self.report(Diagnostic(mark, "expected a condition", expected=_EXPECTED,
-                                   found=repr(raw)))
+                                   found=repr(raw), hint="name a condition; `paperhand "
+                                   "primitives` lists them with their parameters"))
             return None
         mark = getattr(raw, "mark", mark)
         combinator = [k for k in raw if k in COMBINATORS]

@@ -24,7 +24,7 @@ from paperhand.tasks.schema import (
     SelectorNode,
 )
 from paperhand.tasks.substitute import Bound, Free, new_map, substitute
-from paperhand.tasks.typed_values import type_error
+from paperhand.tasks.typed_values import a, type_error
 from paperhand.tasks.validation import validate
 
 Report = Callable[[Diagnostic], None]
@@ -269,8 +269,9 @@ class NodeExpander:
             problem = type_error(decl.type, value, self.points, self.catalog.colours)
             if problem:
                 ok = False
+                fix = "" if "did you mean" in problem else f"give {name} {a(decl.type)}"
                 self.report(Diagnostic(where, f"argument '{name}' of macro '{macro.name}': "
-                                       f"{problem}"))
+                                       f"{problem}", hint=fix))
                 continue
             bindings[name] = Bound(value, where)
         return bindings if ok else None

@@ -75,7 +75,7 @@ def _point_value(
                     return None
                 return p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])
     report(Diagnostic(locate(name), f"point '{name}' is not a point definition",
-                      expected=_FORMS, found=repr(value)))
+                      expected=_FORMS, found=repr(value), hint=f"e.g. {name}: [0, 0]"))
     return None
 
 
@@ -89,4 +89,5 @@ def check_inside(
         if not (-0.01 <= x <= w + 0.01 and -0.01 <= y <= h + 0.01):
             report(Diagnostic(locate(name), f"point '{name}' at ({x:g}, {y:g}) mm is off the sheet",
                               expected=f"0 ≤ x ≤ {w:g} and 0 ≤ y ≤ {h:g} (size_mm)",
-                              found=f"({x:g}, {y:g})"))
+                              found=f"({x:g}, {y:g})",
+                              hint="move the point onto the sheet, or enlarge size_mm"))

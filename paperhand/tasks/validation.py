@@ -72,6 +72,27 @@ def _plain(message: str) -> str:
     return message.replace("Input should be ", "expected ", 1)
 
 
+_BOUNDS = {"greater_than": "greater than", "greater_than_equal": "at least",
+           "less_than": "less than", "less_than_equal": "at most"}
+_BOUND_KEYS = {"greater_than": "gt", "greater_than_equal": "ge", "less_than": "lt",
+               "less_than_equal": "le"}
+
+
+def _bound_hint(loc: tuple[Any, ...], kind: str, item: Any) -> str:
+    """The fix for a value out of range or not among the allowed ones."""
+    ctx = item.get("ctx") or {}
+    key = next((str(p) for p in reversed(loc) if isinstance(p, str)), "the value")
+    if kind in _BOUNDS and _BOUND_KEYS[kind] in ctx:
+        limit = ctx[_BOUND_KEYS[kind]]
+        shown = f"{limit:g}" if isinstance(limit, float) else str(limit)
+        return f"give {key} a value {_BOUNDS[kind]} {shown}"
+    if kind == "literal_error" and "expected" in ctx:
+        options = str(ctx["expected"])
+        return f"write {key}: {options}" if " or " not in options else \
+            f"write {key}: one of {options}"
+    return ""
+
+
 def _close(word: str, choices: list[str]) -> str:
     hint = did_you_mean(word, choices)
     return hint if hint.startswith("did you") else ""
@@ -169,7 +190,7 @@ def diagnostics_from(
             found.append(Diagnostic(
                 mark_of(data, loc), f"{where}: {path + ': ' if path else ''}{message}",
                 found=_describe(item.get("input")) if loc else "",
-                hint=_unit_hint(loc, item.get("input")),
+                hint=_unit_hint(loc, item.get("input")) or _bound_hint(loc, kind, item),
             ))
     return found
 
