@@ -28,6 +28,23 @@ app = typer.Typer(
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 out = Console(highlight=False, soft_wrap=True)
 
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import version
+
+        out.print(f"paperhand {version('paperhand')}", markup=False)
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="print the version and exit")] = False,
+) -> None:
+    """Robot paper-handling tasks written as YAML task graphs of motion primitives."""
+
+
 def die(message: str, code: int = 2) -> NoReturn:
     err.print(f"paperhand: {message}", markup=False)
     raise typer.Exit(code)
@@ -52,14 +69,21 @@ Overrides = Annotated[
 @app.command()
 def validate(
     files: Annotated[list[str], typer.Argument(help="task or library files, or shipped task names")],
+    format: Annotated[str, typer.Option("--format", "-f", help="text or json")] = "text",
 ) -> None:
     """Check task files; print every problem with file:line:col.
 
     Example: paperhand validate my_fold.yaml paperhand:folds.yaml squash-fold
     """
     from paperhand.catalog import default_catalog
+    from paperhand.discover import validate_json
     from paperhand.tasks.library_check import validate_file
     from paperhand.tasks.load import shipped_task
+
+    if format == "json":
+        raise typer.Exit(validate_json(files))
+    if format != "text":
+        die(f"unknown --format '{format}'; choose text or json")
 
     bad = 0
     for file in files:
@@ -78,11 +102,13 @@ def validate(
 def tree(
     task: Annotated[str, typer.Argument(help="task file or shipped task name")],
     format: Annotated[str, typer.Option("--format", "-f",
-                                        help="unicode, ascii, dot, svg, png or btcpp-xml")] = "unicode",
+                                        help="unicode, ascii, dot, svg, png, btcpp-xml or json")] = "unicode",
     output: Annotated[Path | None, typer.Option("-o", "--output", help="write to a file")] = None,
     overrides: Overrides = None,
+    depth: Annotated[int | None, typer.Option(min=0, help="text views: levels shown")] = None,
+    collapse: Annotated[bool, typer.Option(help="text views: fold macro calls")] = False,
 ) -> None:
-    """Show the compiled behaviour tree of a task.
+    """Show the compiled behaviour tree of a task, with parameters and bounds.
 
     Example: paperhand tree valley-fold --format svg -o valley.svg
     """
@@ -90,8 +116,13 @@ def tree(
     from paperhand.tree_views import render_tree
 
     graph = _load_or_die(task, overrides)
+    if format == "json":
+        from paperhand.discover import tree_json
+
+        out.print(json.dumps(tree_json(compile_task(graph).root), indent=2), markup=False)
+        return
     try:
-        text = render_tree(compile_task(graph), format)
+        text = render_tree(compile_task(graph), format, graph.timeout_s, depth, collapse)
     except ValueError as error:
         die(str(error))
     if output is None:
@@ -105,18 +136,24 @@ def tree(
 
 @app.command()
 def primitives(
+    name: Annotated[str | None, typer.Argument(help="only this primitive or condition")] = None,
     format: Annotated[str, typer.Option("--format", "-f", help="table or json")] = "table",
 ) -> None:
     """List every registered primitive and condition with its parameters.
 
-    Example: paperhand primitives --format json
+    Example: paperhand primitives turning_up --format json
     """
+    from paperhand.behaviours.registry import specs
+    from paperhand.names import did_you_mean
     from paperhand.primitive_docs import describe_all, print_table
 
+    if name is not None and name not in specs():
+        die(f"no primitive or condition '{name}'; {did_you_mean(name, specs())}")
     if format == "json":
-        out.print(json.dumps(describe_all(), indent=2), markup=False)
+        entries = [e for e in describe_all() if name in (None, e["name"])]
+        out.print(json.dumps(entries, indent=2), markup=False)
     elif format == "table":
-        print_table(out)
+        print_table(out, only=name)
     else:
         die(f"unknown --format '{format}'; choose table or json")
 
@@ -129,9 +166,10 @@ def schema(
 
     Example: paperhand schema -o paperhand.schema.json
     """
+    from paperhand.catalog import default_catalog
     from paperhand.tasks.json_schema import task_json_schema
 
-    text = json.dumps(task_json_schema(), indent=2)
+    text = json.dumps(task_json_schema(default_catalog()), indent=2)
     if output is None:
         out.print(text, markup=False)
     else:
@@ -140,10 +178,17 @@ def schema(
 
 
 @app.command()
-def tasks() -> None:
+def tasks(
+    format: Annotated[str, typer.Option("--format", "-f", help="text or json")] = "text",
+) -> None:
     """List the shipped tasks (names usable in place of a file)."""
+    from paperhand.discover import tasks_json
     from paperhand.tasks.load import LIBRARY_DIR
     from paperhand.tasks.source import load_file
+
+    if format == "json":
+        out.print(json.dumps(tasks_json(), indent=2), markup=False)
+        return
 
     for path in sorted(LIBRARY_DIR.glob("*.yaml")):
         doc, _ = load_file(path)
@@ -162,15 +207,22 @@ def run(
     video: Annotated[Path | None, typer.Option(help="write an mp4 of a camera")] = None,
     video_camera: Annotated[str | None, typer.Option(help="camera for --video")] = None,
     video_fps: Annotated[float, typer.Option(help="frames per simulated second")] = 30.0,
+    force: Annotated[bool, typer.Option("--force", help="clear a non-empty --out folder")] = False,
+    timeout: Annotated[float | None, typer.Option(
+        "--timeout", min=0.001, help="bound on robot time, s (replaces timeout_s)")] = None,
 ) -> None:
     """Run a task in its simulated world and write OUT/result.json.
 
     Example: paperhand run sheet-separation --seed 1 --out runs/sep1
     """
-    from paperhand.run_command import run_command
+    from paperhand.run_command import prepare_out_dir, run_command
 
+    problem = prepare_out_dir(out_dir, force)
+    if problem:
+        die(problem)
     code = run_command(task, seed, out_dir, _overrides(overrides or []), trace=trace, live=live,
-                       video=video, video_camera=video_camera, video_fps=video_fps)
+                       video=video, video_camera=video_camera, video_fps=video_fps,
+                       timeout_s=timeout)
     raise typer.Exit(code)
 
 
@@ -240,6 +292,16 @@ def plot(
         die(str(error))
     for path in paths:
         out.print(str(path), markup=False)
+
+
+def _register_discovery() -> None:
+    from paperhand import discover
+
+    for command in (discover.macros, discover.worlds, discover.show):
+        app.command()(command)
+
+
+_register_discovery()
 
 
 def _load_or_die(task: str, overrides: list[str] | None) -> TaskGraph:

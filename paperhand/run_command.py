@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -61,9 +62,35 @@ def summary_table(result: dict[str, Any]) -> Table:
     return table
 
 
+def prepare_out_dir(out_dir: Path | None, force: bool) -> str:
+    """Why ``out_dir`` cannot take a new run (it holds files of another one), or "".
+
+    With ``force`` its contents are removed first, so no old trace or video outlives the run
+    it belongs to.
+    """
+    if out_dir is None or not out_dir.exists():
+        return ""
+    if not out_dir.is_dir():
+        return f"--out {out_dir} is a file, not a folder"
+    entries = sorted(out_dir.iterdir())
+    if not entries:
+        return ""
+    if not force:
+        shown = ", ".join(e.name for e in entries[:4]) + (", ..." if len(entries) > 4 else "")
+        return (f"--out {out_dir} is not empty ({shown}); choose a new folder, or add --force "
+                "to clear it")
+    for entry in entries:
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+    return ""
+
+
 def run_command(
     task: str, seed: int, out_dir: Path | None, overrides: dict[str, str], *, trace: bool,
     live: bool, video: Path | None, video_camera: str | None, video_fps: float,
+    timeout_s: float | None = None,
 ) -> int:
     from paperhand.session import TaskNotFound, base_result, load, run, write_result
 
@@ -84,10 +111,11 @@ def run_command(
         err.print(f"writing to {directory}", markup=False)
 
     def factory(folder: Path) -> list[RunObserver]:
-        return _observers(folder, graph.timeout_s, err, trace=trace, live=live, video=video,
+        bound = graph.timeout_s if timeout_s is None else timeout_s
+        return _observers(folder, bound, err, trace=trace, live=live, video=video,
                           video_camera=video_camera, video_fps=video_fps)
 
-    result = run(task, seed, directory, overrides, observers=factory)
+    result = run(task, seed, directory, overrides, observers=factory, timeout_s=timeout_s)
     out.print(summary_table(result))
     err.print(f"result: {directory / 'result.json'}", markup=False)
     return EXIT.get(result["status"], 3)

@@ -21,7 +21,7 @@ from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.diagnostics import TaskFileError
 from paperhand.tasks.graph import ConditionIR, TaskGraph
-from paperhand.tasks.load import load_task, shipped_task
+from paperhand.tasks.load import load_task, shipped_task, shipped_task_hint
 from paperhand.tasks.observer import RunObserver
 from paperhand.tasks.runner import run_tree
 from paperhand.world.base import SimWorld, WorldParamError
@@ -42,10 +42,8 @@ def resolve_task(task: str) -> Path:
     shipped = shipped_task(task)
     if shipped is not None:
         return shipped
-    raise TaskNotFound(
-        f"no task file '{task}' and no shipped task of that name "
-        "(`paperhand tasks` lists the shipped ones)"
-    )
+    raise TaskNotFound(f"no task file '{task}' and no shipped task of that name; "
+                       f"{shipped_task_hint(task)}")
 
 
 def load(task: str, overrides: Mapping[str, str] | None = None) -> TaskGraph:
@@ -116,10 +114,12 @@ def run(
     out_dir: Path | None = None,
     overrides: Mapping[str, str] | None = None,
     observers: ObserverFactory | None = None,
+    timeout_s: float | None = None,
 ) -> dict[str, Any]:
     """Run ``task`` once; returns the result and writes it to ``out_dir/result.json``.
 
-    Behaviours get the world's robot through :class:`InterfaceOnly`, never the backend."""
+    Behaviours get the world's robot through :class:`InterfaceOnly`, never the backend.
+    ``timeout_s`` replaces the task's own bound on robot time."""
     wall_start = time.perf_counter()
     try:
         graph = load(task, overrides)
@@ -144,7 +144,8 @@ def run(
         context = RunContext(robot=InterfaceOnly(world.robot), sheet=graph.sheet,
                              rng=np.random.default_rng(seed))
         watchers = list(observers(out_dir) if observers and out_dir is not None else ())
-        outcome = run_tree(tree, context, graph.timeout_s, graph.name, watchers)
+        bound = graph.timeout_s if timeout_s is None else timeout_s
+        outcome = run_tree(tree, context, bound, graph.name, watchers)
         result.update(status=outcome.status, reason=outcome.reason, sim_time_s=outcome.sim_time_s,
                       ticks=outcome.ticks, primitive_durations_s=outcome.durations_s)
         result["measured"] = dict(context.signals)

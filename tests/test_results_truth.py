@@ -14,7 +14,7 @@ from pydantic import ValidationError
 
 import paperhand.session
 from paperhand.behaviours.registry import specs
-from paperhand.params import Params, point_fields
+from paperhand.params import Params, names_points, point_fields
 from paperhand.robots.interface import HandArm
 from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.session import run, truth_success
@@ -115,7 +115,7 @@ def _origami(sheet: SheetSpec | None = None, fold=("C", "A")):
 def test_fold_is_required_and_declared_a_list_of_points():
     with pytest.raises(ValidationError, match="fold"):
         OrigamiParams()
-    assert OrigamiParams.model_json_schema()["properties"]["fold"]["kind"] == "points"
+    assert names_points(OrigamiParams.model_json_schema()["properties"]["fold"])
     assert list(point_fields(OrigamiParams(fold=("C", "A")))) == [("fold", ["C", "A"])]
 
 
@@ -137,7 +137,7 @@ def test_a_task_whose_fold_names_an_unknown_point_is_invalid(tmp_path: Path):
     )
     result = run(str(task), seed=1)
     assert result["status"] == "INVALID"
-    assert "'fold' names point 'E'" in result["reason"]
+    assert "fold.yaml:4:" in result["reason"] and "names unknown point 'E'" in result["reason"]
 
 
 def test_coincide_by_ground_truth():

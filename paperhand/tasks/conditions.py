@@ -34,7 +34,8 @@ class ConditionParser:
             return self._leaf(raw, {}, mark, mark)
         if not isinstance(raw, dict) or not raw:
             self.report(Diagnostic(mark, "expected a condition", expected=_EXPECTED,
-                                   found=repr(raw)))
+                                   found=repr(raw), hint="name a condition; `paperhand "
+                                   "primitives` lists them with their parameters"))
             return None
         mark = getattr(raw, "mark", mark)
         combinator = [k for k in raw if k in COMBINATORS]
@@ -113,8 +114,10 @@ class ConditionParser:
 
 
 def runs_on(spec: NodeSpec, robot: str, mark: Mark, report: Report) -> bool:
-    """Whether ``spec`` runs on ``robot``; reports the mismatch when it does not."""
-    if not spec.robots or robot in spec.robots:
+    """Whether ``spec`` runs on ``robot``; reports the mismatch when it does not.
+
+    An empty ``robot`` (a library, or a task whose robot is missing) runs anything."""
+    if not robot or not spec.robots or robot in spec.robots:
         return True
     report(Diagnostic(mark, f"{spec.kind} '{spec.name}' runs on {', '.join(spec.robots)}, "
                       f"not on this task's robot '{robot}'",

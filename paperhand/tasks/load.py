@@ -30,9 +30,10 @@ from paperhand.tasks.schema import (
     TaskModel,
 )
 from paperhand.tasks.source import YMap, load_file
-from paperhand.tasks.substitute import Bound, substitute
-from paperhand.tasks.typed_values import parse_override, type_error
+from paperhand.tasks.substitute import Bound, Free, substitute
+from paperhand.tasks.typed_values import a, parse_override, type_error
 from paperhand.tasks.validation import validate
+from paperhand.tasks.world_points import check_world_points
 
 LIBRARY_DIR = Path(__file__).parent / "library"
 LIBRARY_PREFIX = "paperhand:"
@@ -51,6 +52,14 @@ def shipped_task(name: str) -> Path | None:
     stem = name.removesuffix(".yaml").replace("-", "_")
     path = LIBRARY_DIR / f"{stem}.yaml"
     return path if path.is_file() else None
+
+
+def shipped_task_hint(name: str) -> str:
+    """A did-you-mean among the shipped task names, or where to find them."""
+    names = [p.stem.replace("_", "-") for p in LIBRARY_DIR.glob("*.yaml")
+             if f"schema: {TASK_SCHEMA}" in p.read_text(encoding="utf-8", errors="replace")]
+    close = did_you_mean(Path(name).stem.replace("_", "-"), names)
+    return close if close.startswith("did you") else "`paperhand tasks` lists the shipped ones"
 
 
 def load_task(
@@ -84,15 +93,17 @@ def _load(path: str, catalog: Catalog, overrides: dict[str, str], report: _Colle
     if robot and robot not in catalog.robots:
         report(Diagnostic(doc.value_marks["robot"], f"unknown robot '{robot}'",
                           hint=did_you_mean(robot, catalog.robots)))
+        robot = ""
     sheet = _sheet(doc, catalog, report)
     context = {"points": set(sheet.points) if sheet else None, "colours": catalog.colours or None,
-               "sheet": sheet}
+               "sheet": sheet, "markers": set(sheet.markers) if sheet else None}
     world_params = _world(doc, catalog, robot, context, report)
     macros: dict[str, Macro] = {}
     collect_macros(doc, path, macros, report)
-    collect_includes(doc, path, macros, report, [os.path.abspath(path)])
+    included = collect_includes(doc, path, macros, report, [os.path.abspath(path)])
     check_shadowing(macros, catalog, report)
-    expander = NodeExpander(catalog, robot, macros, context["points"] or {}, context, report)
+    expander = NodeExpander(catalog, robot, macros, context["points"], context, report)
+    expander.includes_failed = not included
     steps = expander.nodes(doc.get("steps", []), doc.value_marks.get("steps", top), Scope())
     success = expander.conditions_list(doc.get("success", []), doc.value_marks.get("success", top))
     if model is None or sheet is None or world_params is None:
@@ -109,18 +120,24 @@ def _task_params(doc: YMap, overrides: dict[str, str], report: _Collector) -> di
     raw = doc.get("params", {})
     where = doc.value_marks.get("params", doc.mark)
     declared: dict[str, ParamDecl] = {}
+    failed: set[str] = set()
     if isinstance(raw, dict):
         for name, value in raw.items():
             decl = validate(ParamDecl, value, f"task parameter '{name}'", report,
                             mark=raw.value_marks.get(name, where))
             if decl:
                 declared[name] = decl
+            else:
+                failed.add(name)
     for name in overrides:
-        if name not in declared:
+        if name not in declared and name not in failed:
+            close = did_you_mean(name, declared)
             report(Diagnostic(where, f"--set {name}=...: the task has no parameter '{name}'",
                               expected=", ".join(declared) or "no parameters",
-                              hint=did_you_mean(name, declared)))
-    bindings: dict[str, Bound] = {}
+                              hint=close if close.startswith("did you") else
+                              f"declare it: `params: {{{name}: {{type: number, default: ...}}}}`"
+                              f", and write \"${{{name}}}\" where its value goes"))
+    bindings = {name: Bound(Free.unknown(name), where) for name in failed}
     for name, decl in declared.items():
         mark = raw.value_marks.get(name, where)
         value = parse_override(decl.type, overrides[name]) if name in overrides else decl.default
@@ -130,7 +147,10 @@ def _task_params(doc: YMap, overrides: dict[str, str], report: _Collector) -> di
             continue
         problem = type_error(decl.type, value, _point_names(doc), frozenset())
         if problem and decl.type != "point":
-            report(Diagnostic(mark, f"task parameter '{name}': {problem}"))
+            source = f"--set {name}={overrides[name]}" if name in overrides else "its default"
+            report(Diagnostic(mark, f"task parameter '{name}' ({source}): {problem}",
+                              hint=f"give {name} {a(decl.type)}"))
+            bindings[name] = Bound(Free(name, decl.type), mark)  # one error, not one per use
             continue
         bindings[name] = Bound(value, mark)
     return bindings
@@ -201,7 +221,10 @@ def _world(doc: YMap, catalog: Catalog, robot: str, context: dict[str, Any],
         report(Diagnostic(mark, f"world '{name}' provides robot '{info.robot}', not '{robot}'",
                           hint=f"set `robot: {info.robot}` or choose another world"))
     params = raw.get("with", {})
-    return validate(info.params, params, f"parameters of world '{name}'", report, context,
+    if context["points"] is not None:
+        check_world_points(info.params, params, context["points"], str(name), mark, report)
+    names_checked = {**context, "points": None, "markers": None}
+    return validate(info.params, params, f"parameters of world '{name}'", report, names_checked,
                     mark=raw.value_marks.get("with", raw.mark))
 
 
@@ -218,7 +241,27 @@ def collect_macros(doc: YMap, path: str, macros: dict[str, Macro], report: _Coll
         model = validate(MacroModel, body, f"macro '{name}'", report,
                          mark=raw.value_marks.get(name, mark))
         if model is not None:
-            macros[name] = Macro(name, model, body, mark)
+            macros[name] = Macro(name, _checked_defaults(name, model, body, report), body, mark)
+
+
+def _checked_defaults(name: str, model: MacroModel, body: YMap, report: _Collector,
+                      ) -> MacroModel:
+    """``model`` with each default of the wrong type reported and replaced by a
+    :class:`Free` stand-in, so that it is reported once, not at every call."""
+    params = body.get("params") or {}
+    fixed = dict(model.params)
+    for param, decl in model.params.items():
+        if decl.default is None:
+            continue
+        problem = type_error(decl.type, decl.default, None, frozenset())
+        if problem:
+            fixed[param] = decl.model_copy(update={"default": Free(param, decl.type)})
+            entry = params.get(param)
+            where = entry.value_marks.get("default", entry.mark) if isinstance(entry, YMap) \
+                else params.value_marks.get(param, body.mark)
+            report(Diagnostic(where, f"default of parameter '{param}' of macro '{name}': {problem}",
+                              hint=f"give `default:` {a(decl.type)}, or remove it"))
+    return model.model_copy(update={"params": fixed})
 
 
 def check_shadowing(macros: dict[str, Macro], catalog: Catalog, report: _Collector) -> None:
@@ -237,36 +280,58 @@ def _resolve_include(entry: str, including: str) -> Path:
 
 
 def collect_includes(doc: YMap, path: str, macros: dict[str, Macro], report: _Collector,
-              chain: list[str]) -> None:
+                     chain: list[str]) -> bool:
+    """Add the macros of every included file; False when one of them could not be read."""
     raw = doc.get("include")
     if not isinstance(raw, list):
-        return
-    for i, entry in enumerate(raw):
-        mark = raw.item_marks[i]
-        if not isinstance(entry, str):
-            report(Diagnostic(mark, "an include is a file path", found=repr(entry)))
-            continue
-        target = _resolve_include(entry, path)
-        absolute = os.path.abspath(target)
-        if absolute in chain:
-            cycle = " → ".join(os.path.basename(p) for p in [*chain[chain.index(absolute):],
-                                                              absolute])
-            report(Diagnostic(mark, f"include cycle: {cycle}", hint="remove one of the includes"))
-            continue
-        if not target.is_file():
-            report(Diagnostic(mark, f"included file not found: {entry}",
-                              expected=f"a file relative to {os.path.dirname(path) or '.'}, or "
-                              f"{LIBRARY_PREFIX}NAME.yaml for a shipped library file",
-                              found=str(target)))
-            continue
-        try:
-            included, _ = load_file(str(target))
-        except TaskFileError as error:
-            for diagnostic in error.diagnostics:
-                report(diagnostic)
-            continue
-        if validate(LibraryModel, included, f"library {entry}", report,
-                    mark=Mark(str(target), 1, 1)) is None:
-            continue
-        collect_macros(included, str(target), macros, report)
-        collect_includes(included, str(target), macros, report, [*chain, absolute])
+        return raw is None
+    return all([_include(entry, raw.item_marks[i], path, macros, report, chain)
+                for i, entry in enumerate(raw)])
+
+
+def _include_hint(entry: str, target: Path) -> str:
+    if entry.startswith(LIBRARY_PREFIX):
+        names = [f"{LIBRARY_PREFIX}{p.name}" for p in LIBRARY_DIR.glob("*.yaml")]
+    else:
+        folder = target.parent
+        names = [str(Path(entry).parent / p.name) if Path(entry).parent != Path(".") else p.name
+                 for p in folder.glob("*.y*ml") if _is_library(p)] if folder.is_dir() else []
+    return did_you_mean(entry, names) if names else "check the path"
+
+
+def _is_library(path: Path) -> bool:
+    try:
+        return LIBRARY_SCHEMA in path.read_text(encoding="utf-8", errors="replace")[:4000]
+    except OSError:
+        return False
+
+
+def _include(entry: Any, mark: Mark, path: str, macros: dict[str, Macro], report: _Collector,
+             chain: list[str]) -> bool:
+    if not isinstance(entry, str):
+        report(Diagnostic(mark, "an include is a file path", found=repr(entry)))
+        return False
+    target = _resolve_include(entry, path)
+    absolute = os.path.abspath(target)
+    if absolute in chain:
+        cycle = " → ".join(os.path.basename(p) for p in [*chain[chain.index(absolute):],
+                                                          absolute])
+        report(Diagnostic(mark, f"include cycle: {cycle}", hint="remove one of the includes"))
+        return True
+    if not target.is_file():
+        report(Diagnostic(mark, f"included file not found: {entry}",
+                          expected=f"a file relative to {os.path.dirname(path) or '.'}, or "
+                          f"{LIBRARY_PREFIX}NAME.yaml for a shipped library file",
+                          found=str(target), hint=_include_hint(entry, target)))
+        return False
+    try:
+        included, _ = load_file(str(target))
+    except TaskFileError as error:
+        for diagnostic in error.diagnostics:
+            report(diagnostic)
+        return False
+    if validate(LibraryModel, included, f"library {entry}", report,
+                mark=Mark(str(target), 1, 1)) is None:
+        return False
+    collect_macros(included, str(target), macros, report)
+    return collect_includes(included, str(target), macros, report, [*chain, absolute])

@@ -21,7 +21,8 @@ from typing import Any
 import cv2
 import numpy as np
 
-from paperhand.trace.reader import FrameRef, Trace, read_trace
+from paperhand.trace.reader import FrameRef, Trace
+from paperhand.views.run_folder import read_run_trace
 
 MAX_FRAMES_PER_CAMERA = 240
 FRAME_WIDTH = 320
@@ -98,7 +99,9 @@ def _events(trace: Trace) -> list[dict[str, Any]]:
                 message = _value_before(trace.feedback_changes.get(node_id, []), tick)
                 rows.append({"tick": tick, "t": float(trace.times[tick]), "node": node["name"],
                              "node_id": node_id, "kind": status, "message": message})
-    rows.sort(key=lambda row: (row["tick"], row["node_id"] or ""))
+    depths = _depths(trace.nodes)
+    rows.sort(key=lambda row: (row["tick"], -depths.get(row["node_id"] or "", 0),
+                               row["node_id"] or ""))  # in a tick, children before parents
     return rows[:MAX_EVENTS]
 
 
@@ -181,8 +184,21 @@ def _plots(trace: Trace) -> str:
     return "\n".join(plot for plot in plots if plot)
 
 
+def first_failure(trace: Trace, events: list[dict[str, Any]]) -> int | None:
+    """The tick to jump to for "first failure": the first failed node, or for a run that failed
+    without one (its timeout stopped the tree) the first node it stopped, else its last tick."""
+    failed = [e["tick"] for e in events if e["kind"] in ("failed", "FAILURE")]
+    if failed:
+        return min(failed)
+    if (trace.result or {}).get("status") not in ("FAILURE", "ERROR"):
+        return None
+    stopped = [e["tick"] for e in events if e["kind"] == "stopped"]
+    return min(stopped) if stopped else max(trace.ticks - 1, 0)
+
+
 def _page_data(trace: Trace) -> dict[str, Any]:
     depths = _depths(trace.nodes)
+    events = _events(trace)
     return {
         "task": trace.header.get("task", ""),
         "result": trace.result,
@@ -195,7 +211,8 @@ def _page_data(trace: Trace) -> dict[str, Any]:
         "status": trace.status_changes,
         "feedback": trace.feedback_changes,
         "signals": trace.signal_changes,
-        "events": _events(trace),
+        "events": events,
+        "first_failure": first_failure(trace, events),
         "frames": _frames(trace),
     }
 
@@ -217,7 +234,7 @@ def render_report(trace: Trace) -> str:
 def write_report(run_dir: str | os.PathLike[str],
                  out_html: str | os.PathLike[str] | None = None) -> Path:
     """Write the replay of ``RUN_DIR`` to ``out_html`` (default ``RUN_DIR/report.html``)."""
-    trace = read_trace(run_dir)
+    trace = read_run_trace(run_dir)
     path = Path(out_html) if out_html is not None else trace.directory / "report.html"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(render_report(trace), encoding="utf-8")

@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 from pydantic import Field
 
-from paperhand.params import Params
+from paperhand.params import Params, PointName
 from paperhand.robots import dual_arm
 from paperhand.robots.interface import HandArm, RobotFault
 from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
@@ -69,11 +69,10 @@ class OrigamiParams(Params):
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
-    fold: tuple[str, str] = Field(
+    fold: tuple[PointName, PointName] = Field(
         description="the point the evaluated fold brings and the point it brings it onto, e.g. "
         "[C, A]: ground truth reports their distance, the crease against their perpendicular "
         "bisector, and drift on the side of the onto point",
-        json_schema_extra={"kind": "points"},
     )
 
 
