@@ -175,25 +175,60 @@ def run(
 
 @app.command()
 def batch(
-    task: Annotated[str, typer.Argument(help="task file or shipped task name")],
+    task: Annotated[str | None, typer.Argument(help="task file or shipped task name")] = None,
     trials: Annotated[int, typer.Option(min=1, help="number of trials (seeds)")] = 10,
-    workers: Annotated[int, typer.Option(min=1, help="parallel processes")] = 2,
+    workers: Annotated[int, typer.Option(min=1, help="trials running at once")] = 2,
     out_dir: Annotated[Path | None, typer.Option("--out", help="output folder")] = None,
     first_seed: Annotated[int, typer.Option(help="seed of the first trial")] = 1,
     overrides: Overrides = None,
+    trace: Annotated[bool, typer.Option(help="record each trial's trace in its folder")] = False,
+    engine: Annotated[str, typer.Option(help="local (processes) or ray (a Ray cluster)")] = "local",
+    address: Annotated[str | None, typer.Option(help="Ray cluster address, HOST:PORT")] = None,
+    cpus_per_trial: Annotated[float, typer.Option(min=0.01, help="CPUs a Ray trial asks for")] = 1.0,
+    retries: Annotated[int, typer.Option(min=0, help="reruns of a trial whose worker died")] = 1,
+    resume: Annotated[Path | None, typer.Option(help="continue the batch in this folder")] = None,
+    allow_mixed: Annotated[bool, typer.Option(help="resume under another commit or task")] = False,
 ) -> None:
-    """Run independent seeds in parallel and summarise them.
+    """Run independent seeds in parallel, each into OUT/trials/seed-N/, and summarise them.
 
-    Writes OUT/trials.jsonl (one row per finished trial, kept on Ctrl-C) and OUT/summary.json.
+    OUT/trials.jsonl gets a row as each trial ends; OUT/summary.json holds the table and the
+    provenance (commit, task hash, engine). After a crash or Ctrl-C, --resume OUT runs only the
+    seeds without a finished result. --engine ray needs pip install 'paperhand[cluster]'.
 
-    Example: paperhand batch valley-fold --trials 10 --workers 2 --out runs/vf
+    Example: paperhand batch sheet-separation --trials 20 --workers 2 --out runs/sep
     """
-    from paperhand.batch import run_batch
+    from paperhand.batching.command import BatchArgs, BatchInputError, batch_command
 
-    _load_or_die(task, overrides)
-    directory = out_dir or Path("runs") / f"batch-{Path(task).stem}"
-    raise typer.Exit(run_batch(task, trials, workers, directory, first_seed,
-                               _overrides(overrides or []), out, err))
+    if resume is None and task is not None:
+        _load_or_die(task, overrides)
+    args = BatchArgs(task, trials, first_seed, _overrides(overrides or []), trace, out_dir,
+                     resume, allow_mixed, engine, address, cpus_per_trial, workers, retries)
+    try:
+        code = batch_command(args, out, err)
+    except BatchInputError as error:
+        die(str(error))
+    raise typer.Exit(code)
+
+
+@app.command()
+def table(
+    batch_dir: Annotated[Path, typer.Argument(help="folder of a paperhand batch")],
+    format: Annotated[str, typer.Option("--format", "-f", help="markdown, csv or json")] = "markdown",
+) -> None:
+    """Print a batch's table: successes with a 95 % Wilson interval, the task's error metric
+    by ground truth and by vision, and vision's false successes and false failures.
+
+    Example: paperhand table runs/sep --format csv
+    """
+    from paperhand.batching.folder import latest_rows
+    from paperhand.batching.table import FORMATS, batch_table, render
+
+    if format not in FORMATS:
+        die(f"unknown --format '{format}'; choose {', '.join(FORMATS)}")
+    rows = latest_rows(batch_dir)
+    if not rows:
+        die(f"{batch_dir} has no trial rows (trials.jsonl); make one with paperhand batch")
+    out.print(render(batch_table(rows), format), markup=False)
 
 
 @app.command()
@@ -217,18 +252,26 @@ def replay(
 
 @app.command()
 def plot(
-    run_dir: Annotated[Path, typer.Argument(help="output folder of a run made with --trace")],
+    run_dir: Annotated[Path, typer.Argument(help="a run made with --trace, or a batch folder")],
     start: Annotated[float | None, typer.Option("--from", help="window start, s")] = None,
     end: Annotated[float | None, typer.Option("--to", help="window end, s")] = None,
     output: Annotated[Path | None, typer.Option("-o", "--output", help="folder")] = None,
 ) -> None:
     """Draw the seeds' figures for a traced run as PNG files (default RUN/plots).
 
-    --from/--to draw a time window, like Senoo Fig. 11's close-up.
+    --from/--to draw a time window, like Senoo Fig. 11's close-up. On a batch folder: the error
+    metric's distribution and success against the randomised parameters (default DIR/plots).
 
     Example: paperhand plot runs/sep1 --from 9 --to 13
     """
     from paperhand.views.plots import plot_run
+
+    if (run_dir / "trials.jsonl").is_file():
+        from paperhand.views.batch_plots import plot_batch
+
+        for path in plot_batch(run_dir, output):
+            out.print(str(path), markup=False)
+        return
 
     window = None
     if start is not None or end is not None:
