@@ -135,7 +135,8 @@ def test_unknown_task_name():
 
 
 def test_every_command_has_help_with_an_example():
-    for command in ("validate", "tree", "primitives", "schema", "run", "batch", "replay", "plot"):
+    for command in ("validate", "tree", "primitives", "schema", "run", "batch", "table", "replay",
+                    "plot"):
         done = paperhand_cli(command, "--help")
         assert done.returncode == 0, command
         assert "Example: paperhand" in " ".join(done.stdout.split()), command
