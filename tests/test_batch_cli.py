@@ -113,3 +113,24 @@ def test_batch_argument_mistakes_exit_2_with_the_fix(tmp_path, args, message):
     result = invoke("batch", *filled)
     assert result.exit_code == 2, result.output
     assert message in result.output
+
+
+def test_results_page_names_the_commit_and_command_and_refuses_mixed_versions(tmp_path):
+    from paperhand.batching.results_page import NotOneVersion, results_page
+    from paperhand.batching.runner import summarise
+
+    directory = _started_batch(tmp_path, SHIPPED)
+    folder = BatchFolder(directory)
+    plan = folder.read_plan()
+    plan["runs"][0]["dirty"] = False
+    folder.write_plan(plan)
+    folder.append_row(separation_row(1, "SUCCESS", 2, 0.3))
+    folder.write_summary(summarise(folder.rows(), plan, interrupted=False))
+    page = results_page([directory])
+    assert f"commit `{plan['runs'][0]['commit']}`" in page
+    assert f"--trials 2 --first-seed 1 --set sheets=1 --out {directory}" in page
+    assert "| 1 | 1 | 100 % |" in page
+    plan["runs"].append({**plan["runs"][0], "commit": "1" * 40})
+    folder.write_summary(summarise(folder.rows(), plan, interrupted=False))
+    with pytest.raises(NotOneVersion, match="not run on one clean commit"):
+        results_page([directory])
