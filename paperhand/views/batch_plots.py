@@ -69,7 +69,7 @@ def _error_figure(rows: list[dict[str, Any]], metrics: list[ErrorMetric]) -> Fig
         histogram.legend(fontsize="small")
         strip.set_xlabel("seed")
         strip.set_ylabel(f"{metric.label}{unit}")
-        strip.legend(fontsize="small", title="green SUCCESS, red FAILURE", title_fontsize="small")
+        strip.legend(fontsize="small", title="green SUCCESS, red FAILURE, grey ERROR", title_fontsize="small")
     axes[0, 0].set_title("Distribution")
     axes[0, 1].set_title("Per seed")
     return figure
@@ -91,7 +91,6 @@ def _params_figure(rows: list[dict[str, Any]]) -> Figure | None:
         axis.set_yticks([0, 1], ["failed", "success"])
         axis.set_ylim(-0.3, 1.3)
         axis.set_xlabel(label)
-    axes[0].set_title("Success against randomised parameters", loc="left")
     return figure
 
 
@@ -103,13 +102,15 @@ def plot_batch(batch_dir: str | os.PathLike[str],
         raise ValueError(f"{batch_dir} has no trial rows (trials.jsonl)")
     target = Path(out_dir) if out_dir is not None else Path(batch_dir) / "plots"
     target.mkdir(parents=True, exist_ok=True)
-    figures = {"error_distribution": _error_figure(rows, error_metrics(rows)),
-               "success_vs_params": _params_figure(rows)}
+    figures = {"error_distribution": ("error metrics", _error_figure(rows, error_metrics(rows))),
+               "success_vs_params": ("success against randomised parameters",
+                                     _params_figure(rows))}
     written = []
-    for name, figure in figures.items():
+    for name, (title, figure) in figures.items():
         if figure is None:
             continue
-        figure.suptitle(f"{rows[0].get('task', '')}: {len(rows)} trials", fontsize="small")
+        figure.suptitle(f"{rows[0].get('task', '')}, {len(rows)} trials: {title}",
+                        fontsize="small")
         figure.tight_layout()
         path = target / f"{name}.png"
         figure.savefig(path, dpi=110)
