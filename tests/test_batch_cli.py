@@ -134,3 +134,10 @@ def test_results_page_names_the_commit_and_command_and_refuses_mixed_versions(tm
     folder.write_summary(summarise(folder.rows(), plan, interrupted=False))
     with pytest.raises(NotOneVersion, match="not run on one clean commit"):
         results_page([directory])
+
+
+def test_a_folder_runs_one_batch_at_a_time(tmp_path):
+    directory = _started_batch(tmp_path, SHIPPED)
+    with BatchFolder(directory).locked():
+        result = invoke("batch", "--resume", str(directory))
+    assert result.exit_code == 2 and "another paperhand batch is running" in result.output

@@ -9,7 +9,7 @@ from typing import Any
 from rich.console import Console
 
 from paperhand.batching.engine import Engine, LocalEngine
-from paperhand.batching.folder import BatchFolder
+from paperhand.batching.folder import BatchFolder, FolderBusy
 from paperhand.batching.provenance import task_hash
 from paperhand.batching.runner import MixedVersions, Settings, check_same_version, run_batch
 
@@ -68,32 +68,41 @@ def make_engine(args: BatchArgs) -> Engine:
     raise BatchInputError(f"unknown --engine '{args.engine}'; choose {' or '.join(ENGINES)}")
 
 
-def _plan_for(args: BatchArgs) -> tuple[BatchFolder, dict[str, Any]]:
+def _folder_for(args: BatchArgs) -> BatchFolder:
     if args.resume is not None:
         if args.task is not None or args.out_dir is not None:
             raise BatchInputError("--resume DIR continues the batch in DIR with its own task and "
                                   "folder; leave out TASK and --out")
-        folder = BatchFolder(args.resume)
-        if not folder.exists():
+        if not BatchFolder(args.resume).exists():
             raise BatchInputError(f"{args.resume} holds no batch (no batch.json) to resume")
+        return BatchFolder(args.resume)
+    if args.task is None:
+        raise BatchInputError("give a TASK to start a batch, or --resume DIR to continue one")
+    return BatchFolder(args.out_dir or Path("runs") / f"batch-{Path(args.task).stem}")
+
+
+def _plan_for(args: BatchArgs, folder: BatchFolder) -> dict[str, Any]:
+    if args.resume is not None:
         plan = folder.read_plan()
         try:
             check_same_version(plan, task_hash(Path(plan["task_file"])), args.allow_mixed)
         except MixedVersions as error:
             raise BatchInputError(str(error)) from None
-        return folder, plan
-    if args.task is None:
-        raise BatchInputError("give a TASK to start a batch, or --resume DIR to continue one")
-    directory = args.out_dir or Path("runs") / f"batch-{Path(args.task).stem}"
-    folder = BatchFolder(directory)
+        return plan
     if folder.exists():
-        raise BatchInputError(f"{directory} already holds a batch; continue it with "
-                              f"--resume {directory}, or choose another --out")
+        raise BatchInputError(f"{folder.directory} already holds a batch; continue it with "
+                              f"--resume {folder.directory}, or choose another --out")
+    assert args.task is not None
     seeds = list(range(args.first_seed, args.first_seed + args.trials))
-    return folder, new_plan(args.task, seeds, args.overrides, args.trace)
+    return new_plan(args.task, seeds, args.overrides, args.trace)
 
 
 def batch_command(args: BatchArgs, out: Console, err: Console) -> int:
-    folder, plan = _plan_for(args)
+    folder = _folder_for(args)
     engine = make_engine(args)
-    return run_batch(folder, plan, engine, Settings(args.workers, args.retries), out, err)
+    try:
+        with folder.locked():
+            plan = _plan_for(args, folder)
+            return run_batch(folder, plan, engine, Settings(args.workers, args.retries), out, err)
+    except FolderBusy as error:
+        raise BatchInputError(str(error)) from None

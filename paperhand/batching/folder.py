@@ -8,9 +8,12 @@ A trial runs in ``trials/seed-N.staging/``; only a trial that finished is rename
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import shutil
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +24,11 @@ ROWS_FILE = "trials.jsonl"
 SUMMARY_FILE = "summary.json"
 TRIALS_DIR = "trials"
 STAGING_SUFFIX = ".staging"
+LOCK_FILE = "batch.lock"
+
+
+class FolderBusy(Exception):
+    pass
 
 
 class BatchFolder:
@@ -33,6 +41,18 @@ class BatchFolder:
 
     def exists(self) -> bool:
         return (self.directory / PLAN_FILE).is_file()
+
+    @contextmanager
+    def locked(self) -> Iterator[None]:
+        """Hold the folder for one batch at a time; the lock goes with the process."""
+        self.directory.mkdir(parents=True, exist_ok=True)
+        with (self.directory / LOCK_FILE).open("a") as handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise FolderBusy(f"another paperhand batch is running in {self.directory}; "
+                                 "wait for it or stop it first") from None
+            yield
 
     def trial_dir(self, seed: int) -> Path:
         return self.directory / TRIALS_DIR / f"seed-{seed}"

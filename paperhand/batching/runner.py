@@ -101,7 +101,8 @@ def run_batch(folder: BatchFolder, plan: dict[str, Any], engine: Engine, setting
     rows = folder.rows()
     summary = summarise(rows, plan, interrupted)
     folder.write_summary(summary)
-    out.print(to_markdown(batch_table(rows)), markup=False)
+    if rows:
+        out.print(to_markdown(batch_table(rows)), markup=False)
     err.print(f"rows: {folder.rows_path}  summary: {folder.directory / 'summary.json'}",
               markup=False)
     if interrupted:
