@@ -16,6 +16,7 @@ import argparse
 import importlib.util
 import io
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -36,7 +37,8 @@ def _engine(name: str) -> Engine:
     from paperhand.batching.ray_engine import RayEngine
 
     if not ray.is_initialized():
-        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+        os.environ["RAY_worker_niceness"] = "0"  # noqa: SIM112  (Ray spells it so; default 15)
+        ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     return RayEngine(None, 1.0)
 
 

@@ -7,8 +7,10 @@ from __future__ import annotations
 import importlib.util
 import os
 import secrets
+import shutil
 import signal
 import subprocess
+import tempfile
 import threading
 import uuid
 from collections.abc import Iterator
@@ -46,21 +48,24 @@ class RayHead:
 def ray_head(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RayHead]:
     """A Ray head on 127.0.0.1 with two CPUs, for this module only: ``ray start --block`` in
     its own session, so that stopping it stops exactly its processes (not `ray stop`, which
-    would stop every Ray cluster of this user)."""
+    would stop every Ray cluster of this user), with a temporary folder of its own, so that
+    no other `ray.init()` on the machine finds it."""
     if not HAS_RAY:
         pytest.skip("ray is not installed (pip install '.[cluster]')")
-    token = tmp_path_factory.mktemp("ray") / "auth_token"
+    temp_dir = Path(tempfile.mkdtemp(prefix="ph-ray-", dir="/tmp"))  # short: socket paths
+    token = temp_dir / "auth_token"
     token.write_text(secrets.token_hex(32) + "\n")
     marker = f"paperhand-test-{uuid.uuid4().hex}"
     env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token), "PAPERHAND_TEST_RAY_HEAD": marker,
-           "OPENBLAS_NUM_THREADS": "1"}
+           "OPENBLAS_NUM_THREADS": "1", "RAY_worker_niceness": "0"}  # Ray's default 15 starves
+    # its workers on a busy machine
     port = free_port()
     ports = {option: str(free_port()) for option in (
         "--dashboard-agent-listen-port", "--metrics-export-port",
         "--runtime-env-agent-port", "--dashboard-agent-grpc-port")}
     head = subprocess.Popen(
         ["ray", "start", "--head", "--block", "--num-cpus", "2", "--port", str(port),
-         "--node-ip-address", "127.0.0.1", "--include-dashboard=false",
+         "--node-ip-address", "127.0.0.1", "--include-dashboard=false", "--temp-dir", str(temp_dir),
          "--disable-usage-stats", *(item for pair in ports.items() for item in pair)],
         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         start_new_session=True)
@@ -85,6 +90,7 @@ def ray_head(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RayHead]:
             head.wait(timeout=30)
         for pid in ray_trial_processes(marker):
             kill(pid)
+        shutil.rmtree(temp_dir, ignore_errors=True)
 
 
 def _engine_args(engine: str, request: pytest.FixtureRequest) -> tuple[list[str], dict | None]:
@@ -139,9 +145,10 @@ def test_killed_worker_is_retried_and_an_interrupted_batch_resumes(engine, reque
 def test_ray_cluster_gives_the_rows_of_local_processes(ray_head, tmp_path):
     local, ray = tmp_path / "local", tmp_path / "ray"
     env = ray_head.env
-    done = run_batch(*SEPARATION, "--trials", "2", "--workers", "2", "--out", str(local), env=env)
+    done = run_batch(*SEPARATION, "--trials", "2", "--workers", "2", "--trace",
+                     "--out", str(local), env=env)
     assert done.returncode == 0, done.stdout + done.stderr
-    done = run_batch(*SEPARATION, "--trials", "2", "--workers", "2", "--out", str(ray),
+    done = run_batch(*SEPARATION, "--trials", "2", "--workers", "2", "--trace", "--out", str(ray),
                      "--engine", "ray", "--address", ray_head.address, env=env)
     assert done.returncode == 0, done.stdout + done.stderr
 
@@ -150,5 +157,10 @@ def test_ray_cluster_gives_the_rows_of_local_processes(ray_head, tmp_path):
 
     assert by_seed(local) == by_seed(ray)
     assert set(by_seed(ray)) == {1, 2}
+    for seed in (1, 2):
+        local_trace = (local / "trials" / f"seed-{seed}" / "trace.jsonl").read_text()
+        ray_trace = (ray / "trials" / f"seed-{seed}" / "trace.jsonl").read_text()
+        assert len(ray_trace.splitlines()) == len(local_trace.splitlines()) > 10
+        assert list((ray / "trials" / f"seed-{seed}" / "frames").iterdir())
     summary = (ray / "summary.json").read_text()
     assert '"name": "ray"' in summary and ray_head.address in summary
