@@ -4,7 +4,8 @@ engine's per-trial overhead against local processes.
 Each configuration runs the same four sheet-separation trials (one card each, seeds 1–4)
 into a fresh batch folder. Speed-up is the wall time of one worker over that of two; the
 overhead per trial is the batch's wall time with one worker, less the trials' own wall time
-(``wall_time_s`` in their rows), over the number of trials. The Ray engine starts a local Ray
+(``wall_time_s`` in their rows), over the number of trials; each engine is started (the
+forkserver, the Ray instance) before the clock starts. The Ray engine starts a local Ray
 instance with two CPUs (skipped without Ray). Needs two free cores for a meaningful speed-up.
 
     OPENBLAS_NUM_THREADS=1 LP_NUM_THREADS=0 python bench/bench_batch.py
@@ -16,6 +17,7 @@ import argparse
 import importlib.util
 import io
 import json
+import multiprocessing.forkserver
 import os
 import tempfile
 import time
@@ -31,7 +33,9 @@ from paperhand.batching.runner import Settings, run_batch
 
 def _engine(name: str) -> Engine:
     if name == "local":
-        return LocalEngine()
+        engine = LocalEngine()
+        multiprocessing.forkserver.ensure_running()  # started outside the timing, as Ray is
+        return engine
     import ray
 
     from paperhand.batching.ray_engine import RayEngine
