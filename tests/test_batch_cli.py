@@ -126,14 +126,14 @@ def test_results_page_names_the_commit_and_command_and_refuses_mixed_versions(tm
     folder.write_plan(plan)
     folder.append_row(separation_row(1, "SUCCESS", 2, 0.3))
     folder.write_summary(summarise(folder.rows(), plan, interrupted=False))
-    page = results_page([directory])
+    page = results_page([directory], Path("docs/results.md"))
     assert f"commit `{plan['runs'][0]['commit']}`" in page
     assert f"--trials 2 --first-seed 1 --set sheets=1 --out {directory}" in page
     assert "| 1 | 1 | 100 % |" in page
     plan["runs"].append({**plan["runs"][0], "commit": "1" * 40})
     folder.write_summary(summarise(folder.rows(), plan, interrupted=False))
     with pytest.raises(NotOneVersion, match="not run on one clean commit"):
-        results_page([directory])
+        results_page([directory], Path("docs/results.md"))
 
 
 def test_a_folder_runs_one_batch_at_a_time(tmp_path):

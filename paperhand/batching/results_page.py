@@ -33,7 +33,7 @@ def batch_command(plan: dict[str, Any], directory: Path) -> str:
     return shlex.join([*words, "--out", str(directory)])
 
 
-def results_page(directories: list[Path]) -> str:
+def results_page(directories: list[Path], output: Path) -> str:
     summaries = [json.loads((d / SUMMARY_FILE).read_text()) for d in directories]
     commits = {s["commit"] for s in summaries}
     for directory, summary in zip(directories, summaries, strict=True):
@@ -46,11 +46,11 @@ def results_page(directories: list[Path]) -> str:
     page = ["# Results", "",
             f"Every table below comes from batches run on commit `{commit}`, written by "
             "`python -m paperhand.batching.results_page "
-            + " ".join(shlex.quote(str(d)) for d in directories) + " -o docs/results.md`.", ""]
+            + " ".join(shlex.quote(str(d)) for d in directories) + f" -o {output}`.", ""]
     for directory, summary in zip(directories, summaries, strict=True):
         plan = BatchFolder(directory).read_plan()
         page += [f"## {summary['task']}", "", "```sh", batch_command(plan, directory), "```",
-                 "", to_markdown(batch_table(latest_rows(directory))), ""]
+                 "", to_markdown(batch_table(latest_rows(directory)), title=False), ""]
     return "\n".join(page)
 
 
@@ -60,7 +60,7 @@ def main() -> None:
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/results.md"))
     args = parser.parse_args()
     try:
-        text = results_page(args.batches)
+        text = results_page(args.batches, args.output)
     except (NotOneVersion, OSError, KeyError) as error:
         print(f"results_page: {error}", file=sys.stderr)
         raise SystemExit(2) from None

@@ -87,11 +87,11 @@ def _metric_lines(table: dict[str, Any]) -> list[list[str]]:
     return lines
 
 
-def to_markdown(table: dict[str, Any]) -> str:
+def to_markdown(table: dict[str, Any], title: bool = True) -> str:
     low, high = table["wilson_95"]
     statuses = ", ".join(f"{k} {v}" for k, v in sorted(table["statuses"].items()))
-    out = [f"**{table['task']}**", "",
-           "| trials | successes | success rate | 95 % Wilson interval | statuses |",
+    out = [f"**{table['task']}**", ""] if title else []
+    out += ["| trials | successes | success rate | 95 % Wilson interval | statuses |",
            "|---|---|---|---|---|",
            f"| {table['trials']} | {table['successes']} | {100 * table['success_rate']:.0f} % "
            f"| {100 * low:.0f}–{100 * high:.0f} % | {statuses} |"]
