@@ -42,3 +42,13 @@ def test_partly_covered_marker_counts_as_hidden():
     tracker = CornerTracker({"A": "orange"})
     tracker.update(_frame({"orange": (20, 20, 10)}))
     assert tracker.update(_frame({"orange": (20, 20, 5)}, 1.0))["A"].stale
+
+
+def test_the_last_whole_sighting_is_kept_with_its_frame():
+    tracker = CornerTracker({"A": "orange"})
+    whole = _frame({"orange": (20, 20, 10)})
+    tracker.update(whole)
+    later = tracker.update(_frame({"orange": (20, 20, 8)}, 1.0))  # 64 %: seen, not whole
+    assert not later["A"].stale and later["A"].time_s == 1.0
+    assert tracker.whole["A"].frame is whole and tracker.whole["A"].estimate.time_s == 0.0
+    assert tracker.shown["A"] == 0.64

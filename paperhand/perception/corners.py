@@ -20,6 +20,9 @@ MIN_PIXELS = 10
 PARTIAL = 0.6
 """A marker showing less than this fraction of its largest area so far counts as hidden:
 a partly covered marker would give a biased centroid."""
+WHOLE = 0.9
+"""A marker showing at least this fraction of its largest area so far is seen whole: its
+centroid is where its square is, to a fraction of a millimetre."""
 
 
 @dataclass(frozen=True)
@@ -93,6 +96,14 @@ def find_markers(frame: Frame, colours: set[str]) -> dict[str, MarkerSighting]:
     return found
 
 
+@dataclass(frozen=True)
+class WholeSighting:
+    """A point's marker seen whole: where, and the frame it was seen in (what else showed)."""
+
+    estimate: CornerEstimate
+    frame: Frame
+
+
 class CornerTracker:
     """Tracks named sheet points by their marker colours; hidden ones keep their last value."""
 
@@ -102,31 +113,28 @@ class CornerTracker:
         self.largest_px: dict[str, int] = {}
         self.frame: Frame | None = None
         """The frame of the last update."""
-        self.showing: dict[str, MarkerSighting] = {}
-        """Each marker as it shows in the last frame, partly covered ones included: near
-        enough to say where to look beside it, too biased to measure it by."""
-
-    def shown_fraction(self, point: str) -> float:
-        """How much of the point's marker shows in the last frame, of the most it ever did."""
-        glimpse = self.showing.get(point)
-        return 0.0 if glimpse is None else glimpse.pixels / self.largest_px[point]
+        self.whole: dict[str, WholeSighting] = {}
+        """Each point's last sighting with its marker whole (:data:`WHOLE`)."""
+        self.shown: dict[str, float] = {}
+        """How much of each point's marker shows in the last frame, of the most it ever did."""
 
     def update(self, frame: Frame) -> dict[str, CornerEstimate]:
         self.frame = frame
         sightings = find_markers(frame, set(self.markers.values()))
-        self.showing = {}
         for point, colour in self.markers.items():
             seen = sightings.get(colour)
-            if seen is not None and seen.position is not None:
-                self.showing[point] = seen
+            self.shown[point] = 0.0
             if seen is not None:
                 self.largest_px[point] = max(self.largest_px.get(point, 0), seen.pixels)
-                if seen.pixels < PARTIAL * self.largest_px[point]:
+                self.shown[point] = seen.pixels / self.largest_px[point]
+                if self.shown[point] < PARTIAL:
                     seen = None
             if seen is not None and seen.position is not None:
                 self.estimates[point] = CornerEstimate(
                     point, seen.centroid_px, seen.position, frame.time_s, stale=False
                 )
+                if self.shown[point] >= WHOLE:
+                    self.whole[point] = WholeSighting(self.estimates[point], frame)
             elif point in self.estimates:
                 last = self.estimates[point]
                 self.estimates[point] = CornerEstimate(

@@ -8,6 +8,7 @@ import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
+from paperhand.behaviours.origami_target import CannotTell, locate
 from paperhand.behaviours.origami_vision import tracker
 from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
@@ -19,13 +20,17 @@ from paperhand.behaviours.primitives._fold import (
     fold_label,
 )
 from paperhand.behaviours.registry import primitive
+from paperhand.perception.corners import PARTIAL
 from paperhand.perception.uncovered import cover_offset
 from paperhand.robots.interface import ImpedanceSetpoint
 from paperhand.sheet import MARKER_SIDE_MM
 
 
 class AdjustCornersParams(FoldParams):
-    within_mm: float = Field(0.8, gt=0, description="stop at this marker distance")
+    within_mm: float = Field(
+        1.5, gt=0, description="stop at this distance from the target (a hidden target's "
+        "estimate is good to about a millimetre; the final alignment goes on by the sliver)"
+    )
     gain: float = Field(0.7, gt=0, le=1, description="error fraction corrected per look")
     max_step_mm: float = Field(6.0, gt=0, le=30, description="largest correction per look")
     speed_mm_s: float = Field(20.0, gt=0, le=100, description="fingertip speed")
@@ -46,10 +51,12 @@ class AdjustCornersParams(FoldParams):
 class AdjustCorners(ScriptedPrimitive):
     """Move the turned-up corner onto its target by visual feedback.
 
-    Each look compares the moving marker (visible, on the back of the flap) with the target
-    marker (hidden under the flap by now: its last measurement, marked stale) in the table
-    plane and moves the pinch by a fraction of the error, lowering it step by step. Once they
-    agree, the final alignment (:meth:`_cover`) covers what still shows of the target.
+    Each look compares the moving corner with where its target is now
+    (:func:`~paperhand.behaviours.origami_target.locate`: seen, or hidden under the flap and
+    placed by the fold that explains the frame) in the table plane, and moves the pinch by a
+    fraction of the error, lowering it step by step: an overshoot past a hidden target is
+    corrected as an undershoot is. Once they agree, the final alignment (:meth:`_cover`)
+    covers what still shows of the target. Where the target cannot be told, it fails.
     """
 
     max_duration_s = 30.0
@@ -64,16 +71,19 @@ class AdjustCorners(ScriptedPrimitive):
         for look_number in range(p.max_looks):
             seen = self.look()
             height = target[2] - geometry.table_z
-            if p.onto not in seen:
-                yield self.fail(f"never saw {p.onto}'s marker")
+            where = locate(self.context, p.bring, p.onto)
+            if isinstance(where, CannotTell):
+                yield self.fail(f"cannot tell where {p.onto} is: {where.reason}")
                 return
-            if p.bring in seen and not seen[p.bring].stale:
-                error = seen[p.onto].position[:2] - seen[p.bring].position[:2]
+            if where.moving_xy is not None and where.moving_shown >= PARTIAL:
+                error = where.position[:2] - where.moving_xy
+            elif p.bring in seen and not seen[p.bring].stale:
+                error = where.position[:2] - seen[p.bring].position[:2]
             else:
                 # The marker is covered by the fingers: the pinch itself says where the corner
                 # is (it was caught under the fingertip's centre), the target is the marker's
                 # corner.
-                corner = geometry.onto_corner_at(seen[p.onto].position)
+                corner = geometry.onto_corner_at(where.position)
                 tip = self.robot.fingertip_pose(PINCH).position
                 error = corner[:2] - tip[:2]
             error_mm = float(np.linalg.norm(error) * 1000)
@@ -100,21 +110,21 @@ class AdjustCorners(ScriptedPrimitive):
 
     def _cover(self, target: np.ndarray) -> Generator[None, None, str]:
         """Move the corner over what still shows of the target's marker until (almost)
-        nothing shows. The centroids agree to within ``within_mm`` by now, but a finger over
-        part of the moving marker shifts its centroid by millimetres, and the hidden target's
-        centroid is its last sighting; the uncovered sliver is measured now, beside the flap."""
+        nothing shows. The corner is within ``within_mm`` of the target by now; the sliver,
+        measured beside the flap around where the target is, is the most direct evidence of
+        what is left, and the way to it is the way to move."""
         p = self.params
         colour = self.context.sheet.markers[p.onto]
         side = MARKER_SIDE_MM / 1000.0
         offset = None
         for look_number in range(p.cover_looks):
             self.look()
-            corners = tracker(self.context)
-            lying = corners.showing.get(p.bring)
-            if lying is None or lying.position is None or corners.frame is None:
-                return f"; {p.bring}'s marker hidden, no final alignment"
-            offset = cover_offset(corners.frame, colour, lying.position[:2], side,
-                                  lying_colour=self.context.sheet.markers[p.bring])
+            where = locate(self.context, p.bring, p.onto)
+            frame = tracker(self.context).frame
+            if isinstance(where, CannotTell):
+                return f"; cannot tell where {p.onto} is ({where.reason}), no final alignment"
+            assert frame is not None  # the look above
+            offset = cover_offset(frame, colour, where.position, side)
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
             if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
                 return f"; {p.onto}'s marker covered after {look_number} more"

@@ -1,0 +1,114 @@
+"""Where a fold's target is now, seen or hidden under the flap: what ``coincide`` and
+``adjust_corners`` measure the moving corner against.
+
+Seen (its marker showing at least :data:`~paperhand.perception.corners.PARTIAL` of its area),
+the target is where its marker's centroid is. Hidden, it is where the fold that best explains
+the current frame puts it (:mod:`paperhand.perception.fold_model`), and that needs two markers
+of the target's fixed layer to show and the fold to explain what shows; otherwise it cannot be
+told. Each fit starts from the last one of the same fold, kept in ``memory["fold_fit"]``
+(``(moving, target)`` -> :class:`~paperhand.perception.fold_model.Fold`), the first from the
+markers' last whole sightings.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.origami_vision import tracker
+from paperhand.perception.corners import MIN_PIXELS, PARTIAL
+from paperhand.perception.fold_model import (
+    LAYER_M,
+    Evidence,
+    Fold,
+    crease_of,
+    fit_fold,
+    fixed_layer,
+    marker_square,
+    pose_from,
+    problem,
+)
+
+FIT_PX = 2.0
+"""The fold must explain every marker colour to within this many pixels (count over a side,
+centroid shift): more, and something the model does not know is in the picture. Mixed pixels
+at marker edges leave about one."""
+
+
+@dataclass(frozen=True)
+class Located:
+    """The target now (3D, base frame). Hidden, with the fixed-layer markers that placed it
+    (``by``), the moving point where the same fold puts it, how much of the moving marker no
+    finger hides, and how far it stands above the fixed layer now (m)."""
+
+    position: np.ndarray
+    hidden: bool
+    by: tuple[str, ...] = ()
+    moving_xy: np.ndarray | None = None
+    moving_shown: float = 1.0
+    height_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class CannotTell:
+    reason: str
+
+
+def locate(context: RunContext, moving: str, target: str) -> Located | CannotTell:
+    """Where ``target`` is in the last frame of the run's tracker, for the valley fold that
+    brings ``moving`` onto it."""
+    corners = tracker(context)
+    last = corners.estimates.get(target)
+    frame = corners.frame
+    if last is None or frame is None:
+        return CannotTell(f"never saw {target}")
+    if not last.stale:
+        return Located(last.position, hidden=False)
+    sheet, markers = context.sheet, corners.markers
+    if target not in corners.whole:
+        return CannotTell(f"{target} hidden and never seen whole")
+    fixed = [p for p in fixed_layer(sheet, moving, target) if p in markers]
+    known = {p: corners.whole[p].estimate.position for p in [target, *fixed] if p in corners.whole}
+    table_z = float(np.median([position[2] for position in known.values()]))
+    lying = corners.estimates.get(moving)
+    flap_z = table_z + LAYER_M if lying is None or lying.stale else float(lying.position[2])
+    fits = context.memory.setdefault("fold_fit", {})
+    first = Fold(pose_from(sheet, known), np.zeros(2))
+    starts = [fits[(moving, target)], first] if (moving, target) in fits else [first]
+    task = problem(sheet, moving, target, frame, table_z, flap_z)
+    fold, seen = fit_fold(task, starts[0])
+    if seen.worst()[1] > FIT_PX and len(starts) > 1:
+        retry, again = fit_fold(task, starts[1])
+        if again.worst()[1] < seen.worst()[1]:
+            fold, seen = retry, again
+    colour = markers[moving]
+    showing = [p for p in fixed if seen.predicted[markers[p]] >= MIN_PIXELS
+               and seen.unhidden[markers[p]] >= PARTIAL]
+    if len(showing) < 2:
+        shown = f"only {', '.join(showing)}" if showing else "none"
+        return CannotTell(f"{target} hidden and {shown} of its fixed layer ({', '.join(fixed)}) "
+                          "visible")
+    fits[(moving, target)] = fold
+    worst, mismatch = seen.worst()
+    if mismatch > FIT_PX:
+        name = next(p for p, c in markers.items() if c == worst)
+        return CannotTell(f"{target} hidden and no fold explains what shows of {name}'s marker "
+                          f"({mismatch:.1f} px off)")
+    centre = {p: marker_square(sheet, p).mean(axis=0) for p in (moving, target)}
+    crease = crease_of(sheet, moving, target, fold)
+    layer_z = _median_z(task.seen, [markers[p] for p in showing])
+    moving_z = _median_z(task.seen, [colour])
+    shown = seen.unhidden[colour] if seen.predicted[colour] >= MIN_PIXELS else 0.0
+    return Located(np.r_[fold.to_table(centre[target]), layer_z], True, tuple(showing),
+                   fold.to_table(crease.reflect(centre[moving])), shown, moving_z - layer_z)
+
+
+def _median_z(seen: Evidence, colours: list[str]) -> float:
+    """The median height of the unhidden pixels of these colours; NaN where none show."""
+    mask = np.zeros_like(seen.hidden)
+    for colour in colours:
+        mask |= seen.masks[colour]
+    heights = seen.z[mask & ~seen.hidden]
+    return float(np.median(heights)) if heights.size else float("nan")
