@@ -38,26 +38,25 @@ class Coincide(Condition[CoincideParams]):
     """Two marked points of the sheet coincide, as the overhead camera measures them now.
 
     The first point moves (a fold brings it onto the second, the target); what cannot be seen
-    is "cannot tell", a failure, never a pass.
+    is "cannot tell", a failure, never a pass (docs/origami.md, Vision).
 
     | what shows now                          | distance                                      |
     |-----------------------------------------|-----------------------------------------------|
-    | both markers                            | between their centroids                       |
-    | the moving one, the target hidden, two  | from the moving centroid to the target's last |
-    | or more of the target's fixed layer as  | whole sighting moved as its fixed layer moved |
-    | they showed with it                     | since; at least the sliver bound (below)      |
-    | the moving one, the target hidden, fewer| cannot tell: which fixed-layer markers do not |
-    | than two of its fixed layer             | show                                          |
-    | the fixed layer's markers not rigid     | cannot tell: how far they moved apart         |
+    | both markers (≥ 60 % of each)           | between their centroids                       |
+    | the moving marker, the target hidden,   | between the two where the fold that best      |
+    | two or more of the target's fixed layer | explains the frame puts them; at least the    |
+    |                                         | sliver bound (below)                          |
+    | fewer than two of the fixed layer       | cannot tell: which of them show               |
     | less than 60 % of the moving marker     | cannot tell (a finger over it?)               |
-    | the target never seen (whole)           | cannot tell                                   |
+    | a frame no fold explains (> 2 px off)   | cannot tell: which marker                     |
+    | a point never seen (whole)              | cannot tell                                   |
 
     Where part of the hidden target's marker shows beside the moving one, the sliver's width
     over √2 is a lower bound of their offset (:mod:`paperhand.perception.uncovered`), and the
     distance is never taken below it: a finger over the sliver lowers the bound, never raises
     the distance. With ``in_plane: false`` every row counts height too, from the current depth
-    image: for a hidden target, how far the moving marker stands above the target's layer
-    there (the fixed layer's surface now), below counting as much as above.
+    image: for a hidden target, how far the moving marker stands above the fixed layer's
+    markers, below counting as much as above.
     """
 
     def evaluate(self) -> tuple[bool, str]:
