@@ -145,7 +145,7 @@ def flat(place: Placement = Placement(), scene: Scene | None = None,
     scene.add(place(_square(0, 0, w) * [1, h / w]), 0.0, PAPER)
     for point, square in _marker_squares(SHEET).items():
         if point not in hide:
-            scene.add(place(square), 0.0, _colour(point))
+            scene.add(place(square), 0.0, marker_rgb(point))
     return scene
 
 
@@ -164,7 +164,7 @@ def folded(place: Placement = Placement(), off_mm: tuple[float, float] = (0.0, 0
     squares = _marker_squares(SHEET)
     scene.add(place(_clip(sheet, mid, normal)), 0.0, PAPER)
     for point, square in squares.items():
-        scene.add(place(_clip(square, mid, normal)), 0.0, _colour(point))
+        scene.add(place(_clip(square, mid, normal)), 0.0, marker_rgb(point))
     if not flap:
         return scene
 
@@ -177,11 +177,11 @@ def folded(place: Placement = Placement(), off_mm: tuple[float, float] = (0.0, 0
     for point, square in [(None, sheet), *squares.items()]:
         polygon, away = moved(square)
         heights = (LAYER_MM + flap_up_mm * away) / 1000.0
-        scene.add(polygon, heights, PAPER if point is None else _colour(point))
+        scene.add(polygon, heights, PAPER if point is None else marker_rgb(point))
     return scene
 
 
-def _colour(point: str) -> tuple[int, ...]:
+def marker_rgb(point: str) -> tuple[int, ...]:
     return tuple(round(c * 255) for c in RGB[SHEET.markers[point]])
 
 

@@ -4,7 +4,7 @@ see is "cannot tell", a failure, never a pass."""
 
 import numpy as np
 import pytest
-from folded_frames import SHEET, FrameCamera, Placement, Scene, flat, folded
+from folded_frames import SHEET, FrameCamera, Placement, Scene, flat, folded, marker_rgb
 from py_trees.common import Status
 
 from paperhand.behaviours.conditions.coincide import Coincide, CoincideParams
@@ -173,3 +173,12 @@ def test_adjust_corners_brings_the_corner_onto_its_hidden_target_from_past_it_or
     status, message, off_mm = _adjust(start, slid)
     assert status == Status.SUCCESS, message
     assert np.linalg.norm(off_mm) < 1.5, (off_mm, message)
+
+
+def test_what_no_fold_explains_cannot_be_told():
+    fold = folded()
+    fold.add(np.array([[0.040, -0.070], [0.050, -0.070], [0.050, -0.060], [0.040, -0.060]]),
+             0.0003, marker_rgb("B"))  # a green scrap on the sheet beside B
+    holds, message, signals = _judge([flat(), fold])
+    assert not holds and "no fold explains what shows of B's marker" in message, message
+    assert "distance_CA_mm" not in signals
