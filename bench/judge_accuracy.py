@@ -4,7 +4,8 @@ frames of the judge's tests (the sheet folded C onto A, C landing off A; A last 
     python bench/judge_accuracy.py
 
 Prints one Markdown row per direction of the offset: what ``coincide`` (in the plane) reads for
-each size, or "cannot tell".
+each size, or "cannot tell"; then the same for folds not pressed yet, whose paper curls over in
+a loop of a given radius at the crease.
 """
 
 from __future__ import annotations
@@ -34,9 +35,14 @@ DIRECTIONS = {
 }
 
 
-def reading(off_mm: np.ndarray) -> str:
-    context = RunContext(robot=FrameCamera([flat().frame(0.0), folded(off_mm=tuple(off_mm))
-                                            .frame(1.0)]), sheet=SHEET)
+LOOPS_MM = (1.0, 2.0, 3.0, 5.0)
+LOOP_OFFSETS = {"on A": (0.0, 0.0), "3 mm toward B": (3.0, 0.0),
+                "15 mm past A": (-15 / np.sqrt(2), -15 / np.sqrt(2))}
+
+
+def reading(off_mm: np.ndarray, loop_mm: float = 0.0) -> str:
+    now = folded(off_mm=tuple(off_mm), loop_mm=loop_mm).frame(1.0)
+    context = RunContext(robot=FrameCamera([flat().frame(0.0), now]), sheet=SHEET)
     node = Coincide("coincide", CoincideParams(points=("C", "A"), within_mm=100.0))
     node.setup(context=context)
     look(context)
@@ -50,6 +56,12 @@ def main() -> None:
     for name, direction in DIRECTIONS.items():
         unit = np.array(direction) / np.linalg.norm(direction)
         print(f"| {name} | " + " | ".join(reading(unit * s) for s in SIZES_MM) + " |", flush=True)
+    print()
+    print("| C lands | " + " | ".join(f"loop {r:g} mm" for r in LOOPS_MM) + " |")
+    print("|---|" + "---|" * len(LOOPS_MM))
+    for name, off in LOOP_OFFSETS.items():
+        cells = [reading(np.array(off), r) for r in LOOPS_MM]
+        print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":

@@ -150,33 +150,52 @@ def flat(place: Placement = Placement(), scene: Scene | None = None,
 
 
 def folded(place: Placement = Placement(), off_mm: tuple[float, float] = (0.0, 0.0),
-           flap_up_mm: float = 0.0, flap: bool = True, scene: Scene | None = None) -> Scene:
+           flap_up_mm: float = 0.0, flap: bool = True, loop_mm: float = 0.0,
+           scene: Scene | None = None) -> Scene:
     """The sheet folded so that C lands ``off_mm`` (table frame) from A: along the
     perpendicular bisector of C and that spot, the part on C's side reflected over the rest,
     its corner C lifted ``flap_up_mm`` (the flap rising straight from the crease; without
-    ``flap``: standing straight up over the crease, out of the camera's sight)."""
+    ``flap``: standing straight up over the crease, out of the camera's sight). With
+    ``loop_mm`` the fold is not yet pressed: the paper curls over in a half circle of that
+    radius, which bulges past the fixed part's edge by the radius and lifts the flap by twice
+    it; the flap lands where a sharp fold along the bisector puts it, the fixed part ends π/2
+    radii short of the bisector."""
     scene = scene or Scene()
     w, _ = SHEET.size_mm
     sheet = _square(0, 0, w)
     c = np.array(SHEET.points["C"])
     a = np.array(SHEET.points["A"]) + np.asarray(off_mm) @ place.rotation()
     mid, normal = (a + c) / 2, (a - c) / np.linalg.norm(a - c)
+    along = np.array([-normal[1], normal[0]])
+    edge = mid + normal * np.pi * loop_mm / 2  # where the fixed part ends
     squares = _marker_squares(SHEET)
-    scene.add(place(_clip(sheet, mid, normal)), 0.0, PAPER)
-    for point, square in squares.items():
-        scene.add(place(_clip(square, mid, normal)), 0.0, marker_rgb(point))
+    shapes = [(None, sheet), *squares.items()]
+    for point, square in shapes:
+        scene.add(place(_clip(square, edge, normal)), 0.0,
+                  PAPER if point is None else marker_rgb(point))
     if not flap:
         return scene
+    arc = np.pi * loop_mm
+    for point, square in shapes if loop_mm > 0 else []:
+        # The loop's upper half, seen from above: paper from π/2 to π radii round the curl.
+        top = _clip(_clip(square, edge - normal * arc / 2, -normal), edge - normal * arc, normal)
+        if len(top) < 3:
+            continue
+        d = (edge - top) @ normal
+        out = loop_mm * (1 - (d - arc / 2) / (arc / 2))
+        seen = edge + np.outer((top - edge) @ along, along) - np.outer(out, normal)
+        scene.add(place(seen), (LAYER_MM + loop_mm * (1 + (d - arc / 2) / (arc / 2))) / 1000.0,
+                  PAPER if point is None else marker_rgb(point))
 
     def moved(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The reflected part, and its height: rising from the crease to C's lift."""
-        half = _clip(polygon, mid, -normal)
+        half = _clip(polygon, edge - normal * arc, -normal)
         away = (mid - half) @ normal / ((mid - c) @ normal)
         return place(half - 2 * np.outer((half - mid) @ normal, normal)), away
 
-    for point, square in [(None, sheet), *squares.items()]:
+    for point, square in shapes:
         polygon, away = moved(square)
-        heights = (LAYER_MM + flap_up_mm * away) / 1000.0
+        heights = (LAYER_MM + 2 * loop_mm + flap_up_mm * away) / 1000.0
         scene.add(polygon, heights, PAPER if point is None else marker_rgb(point))
     return scene
 

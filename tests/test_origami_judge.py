@@ -182,3 +182,15 @@ def test_what_no_fold_explains_cannot_be_told():
     holds, message, signals = _judge([flat(), fold])
     assert not holds and "no fold explains what shows of B's marker" in message, message
     assert "distance_CA_mm" not in signals
+
+
+@pytest.mark.parametrize("loop_mm", [1.0, 2.0])
+def test_an_unpressed_fold_with_c_on_a_passes(loop_mm):
+    holds, message, _ = _judge([flat(), folded(loop_mm=loop_mm)])
+    assert holds and _distance(message) < 1.5, message
+
+
+@pytest.mark.parametrize("loop_mm", [2.0, 5.0])
+def test_an_unpressed_fold_with_c_fifteen_mm_past_a_fails(loop_mm):
+    holds, message, _ = _judge([flat(), folded(off_mm=PAST_A, loop_mm=loop_mm)], within_mm=5)
+    assert not holds, message

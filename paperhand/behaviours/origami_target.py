@@ -93,8 +93,9 @@ def locate(context: RunContext, moving: str, target: str) -> Located | CannotTel
     fits[(moving, target)] = fold
     worst, mismatch = seen.worst()
     if mismatch > FIT_PX:
-        name = next(p for p, c in markers.items() if c == worst)
-        return CannotTell(f"{target} hidden and no fold explains what shows of {name}'s marker "
+        name = next((f"{p}'s marker" for p, c in markers.items() if c == worst),
+                    "the sheet's outline")
+        return CannotTell(f"{target} hidden and no fold explains what shows of {name} "
                           f"({mismatch:.1f} px off)")
     centre = {p: marker_square(sheet, p).mean(axis=0) for p in (moving, target)}
     crease = crease_of(sheet, moving, target, fold)
