@@ -174,8 +174,9 @@ def draw(intr: CameraIntrinsics, drawn: list[Piece], labels: Mapping[str, int],
         label = PAPER if piece.colour is None else labels[piece.colour]
         fine = ((px + 0.5) * FINE - 0.5) * 16
         cv2.fillPoly(image, [np.round(fine).astype(np.int32)], label, shift=4)
-    blocks = image.reshape(height, FINE, width, FINE)
-    return np.stack([(blocks == label).mean(axis=(1, 3)) for label in range(max(labels.values()) + 1)])
+    return np.stack([cv2.resize((image == label).astype(np.float32), (width, height),
+                                interpolation=cv2.INTER_AREA)
+                     for label in range(max(labels.values()) + 1)])
 
 
 @dataclass(frozen=True)
