@@ -8,13 +8,23 @@ per second of rendering + counting). For one thread, set ``OPENBLAS_NUM_THREADS=
 ``LP_NUM_THREADS=0`` (llvmpipe's rasteriser threads); do not pin it to a busy core.
 
     python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
+
+``--baseline REV`` first runs the same episode on the package as it was at git revision REV
+(extracted with ``git archive`` into a temporary folder, run in a subprocess), then the
+current tree, and prints both real-time factors and their ratio: the baseline measured in the
+same run, on the same machine state.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import py_trees
@@ -105,18 +115,61 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
     }
 
 
+def run_at_revision(revision: str, argv: list[str]) -> dict[str, float]:
+    """This benchmark, as the package was at ``revision``, in a subprocess."""
+    root = Path(__file__).resolve().parent.parent
+    with tempfile.TemporaryDirectory() as folder:
+        archive = subprocess.run(
+            ["git", "-C", str(root), "archive", revision, "paperhand", "bench"],
+            check=True,
+            capture_output=True,
+        ).stdout
+        subprocess.run(["tar", "-x", "-C", folder], input=archive, check=True)
+        env = dict(os.environ, PYTHONPATH=folder)
+        script = str(Path(folder) / "bench" / "bench_separation.py")
+        out = subprocess.run(
+            [sys.executable, script, *argv],
+            cwd=folder,
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def _print(report: dict[str, float]) -> None:
+    width = max(len(k) for k in report)
+    for key, value in report.items():
+        print(f"{key:<{width}}  {value}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", default="paperhand/tasks/library/sheet_separation.yaml")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--sim-s", type=float, default=20.0)
     parser.add_argument("--set", action="append", default=[], help="task parameter k=v")
+    parser.add_argument("--baseline", help="git revision to measure first, in the same run")
     args = parser.parse_args()
     overrides = dict(item.split("=", 1) for item in args.set)
+    baseline = None
+    if args.baseline:
+        argv = ["--task", args.task, "--seed", str(args.seed), "--sim-s", str(args.sim_s)]
+        argv += [f"--set={item}" for item in args.set]
+        baseline = run_at_revision(args.baseline, argv)
+        print(f"baseline at {args.baseline}:")
+        _print(baseline)
+        print("this tree:")
     report = run(args.task, args.seed, args.sim_s, overrides)
-    width = max(len(k) for k in report)
-    for key, value in report.items():
-        print(f"{key:<{width}}  {value}")
+    _print(report)
+    if baseline is not None:
+        ratio = report["real_time_factor"] / baseline["real_time_factor"]
+        print(
+            f"real-time factor {report['real_time_factor']} against {args.baseline}'s "
+            f"{baseline['real_time_factor']}: x{ratio:.2f}"
+        )
+        report = {**report, "baseline": baseline, "ratio": round(ratio, 3)}
     print(json.dumps(report))
 
 

@@ -62,13 +62,13 @@ def test_feed_drags_the_group_above_the_weakest_interface():
 
 def test_return_pushes_back_all_but_the_top_card():
     world, context = _world((0.5, 0.2))
-    _run(Feed("feed", FeedParams(strokes=5)), context)
+    _run(Feed("feed", FeedParams(strokes=1)), context)
     before = _moved_mm(world)
-    _run(Return("return", ReturnParams(strokes=4)), context)
+    _run(Return("return", ReturnParams(strokes=3)), context)
     after = _moved_mm(world)
     assert before[1] - after[1] > 3.0, (before, after)
     assert abs(before[0] - after[0]) < 2.0, (before, after)
-    assert context.signals["return_ops"] == 4
+    assert context.signals["return_ops"] == 3
 
 
 def test_camera_count_agrees_with_ground_truth():

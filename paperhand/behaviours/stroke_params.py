@@ -69,7 +69,7 @@ class FeedStroke(StrokeParams):
 
     mp_offset_rad: float = 0.20
     ip_offset_rad: float = 1.20
-    boundary_rad: float = Field(2.787, description="phase where the tip presses the stack")
+    boundary_rad: float = Field(5.297, description="phase where the tip presses the stack")
     mp_amplitude_rad: float = Field(0.10, ge=0.0)
     ip_amplitude_rad: float = Field(0.30, ge=0.0)
 
@@ -81,6 +81,6 @@ class ReturnStroke(StrokeParams):
 
     mp_offset_rad: float = -0.30
     ip_offset_rad: float = 1.30
-    boundary_rad: float = Field(5.248, description="phase where the tip presses the sheets")
+    boundary_rad: float = Field(2.452, description="phase where the tip presses the sheets")
     mp_amplitude_rad: float = Field(0.12, ge=0.0)
     ip_amplitude_rad: float = Field(0.20, ge=0.0)

@@ -182,6 +182,11 @@ class HandArm(abc.ABC):
         reach by their own joints. ``False`` lets the arm follow its fingertips again."""
         raise RobotError(f"robot {self.name!r} has no arm that follows its fingertips")
 
+    # Range sensors -----------------------------------------------------------------------
+    def range_m(self, sensor: str) -> float:
+        """Distance a range (laser displacement) sensor reads, m; −1 when nothing is in range."""
+        raise RobotError(f"robot {self.name!r} has no range sensor {sensor!r}")
+
     # Cameras -----------------------------------------------------------------------------
     @abc.abstractmethod
     def camera_frame(self, camera: str) -> Frame:

@@ -82,11 +82,15 @@ class HandMount:
     Finger flexion axes are vertical (+z), so with spins held at 0 the feed and return fingers
     move in the horizontal plane at the mount's height. ``feed_yaw_rad``/``return_yaw_rad``
     are the directions of the straight fingers in that plane (set by the spin mechanism).
+    The paper gives no mounting angles; these make the Table 1 feed path's long axis lie
+    closer to a stack line at −10° (its Fig. 12: the path "follows the surface direction of the
+    diagonally placed paper bundle"), so the feed tip slides along the front face over the
+    path's flank, and put the return path's pressing end beyond the stack's leading edge.
     """
 
     position: tuple[float, float, float] = (0.0, 0.0, 0.02)
-    feed_yaw_rad: float = -1.4835
-    return_yaw_rad: float = -0.1134
+    feed_yaw_rad: float = 2.5482
+    return_yaw_rad: float = 2.0944
 
 
 _CARD_CONTACT = 'contype="1" conaffinity="3"'

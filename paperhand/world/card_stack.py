@@ -21,14 +21,15 @@ from paperhand.robots import senoo_hand
 from paperhand.robots.pd import PDGains
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
+from paperhand.world.card_stack_laser import BACK, FRONT, LaserRig
 from paperhand.world.card_stack_scene import CameraRig, Follower, StackGeometry, scene_xml
 from paperhand.world.card_stack_truth import StackTruth
 from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
 
-FEED_CONTACT_D, FEED_CONTACT_N = 0.061671, -0.035583
-"""Centre of the feed fingertip at its Table 1 stroke boundary (the pressing extreme), in the
-stack's (d, n) coordinates, m."""
-LINE_YAW_RAD = math.radians(10.0)
+FEED_CONTACT_D, FEED_CONTACT_N = -0.0932016, 0.0160299
+"""Centre of the feed fingertip at its Table 1 stroke boundary (the pressing extreme, the
+middle of the path's flank along the face), in the stack's (d, n) coordinates, m."""
+LINE_YAW_RAD = math.radians(-10.0)
 
 
 class CardStackParams(Params):
@@ -45,7 +46,7 @@ class CardStackParams(Params):
     fingertip_friction: float = Field(1.5, gt=0.0, le=3.0, description="rubber vs card")
     press_depth_mm: float = Field(2.5, ge=0.5, le=6.0, description="feed tip into the face")
     contact_from_edge_mm: float = Field(
-        13.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
+        9.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
     )
     lean_deg: float = Field(20.0, ge=0.0, le=30.0, description="back onto the wall")
     stagger_mm: float = Field(1.5, gt=0.0, le=5.0, description="card i+1 behind card i")
@@ -80,6 +81,11 @@ class CardStackParams(Params):
     camera_coarse_meshes: bool = Field(
         True, description="stack camera: round geoms coarse, box faces one quad (same image)"
     )
+    laser_x_thd_mm: float = Field(
+        12.0, gt=0.0, le=40.0, description="laser beams this far past the rest leading edge"
+    )
+    laser_noise_um: float = Field(20.0, ge=0.0, le=200.0, description="laser noise σ per sensor")
+    markers: bool = Field(True, description="black edge markers on the cards (for the camera)")
     image_noise_std: float = Field(0.0, ge=0.0, le=80.0, description="grey levels, Gaussian")
     exposure: float = Field(1.0, gt=0.0, le=4.0, description="multiplies the image")
 
@@ -175,6 +181,7 @@ class CardStackWorld(SimWorld):
             marker_width=params.stagger_mm / 1000.0,
             floor_overhang=params.floor_overhang_mm / 1000.0,
             contact_margin=params.card_contact_margin_mm / 1000.0,
+            markers=params.markers,
         )
         self.frictions = draw_frictions(params, count, rng)
         mm_per_px = params.camera_view_mm / params.camera_width_px
@@ -186,6 +193,7 @@ class CardStackWorld(SimWorld):
             height=params.camera_band_height_mm / 1000.0,
             mm_per_px=mm_per_px,
         )
+        self.laser = LaserRig(params.laser_x_thd_mm / 1000.0, noise=params.laser_noise_um * 1e-6)
         self.xml = scene_xml(
             self.geometry,
             senoo_hand.HandMount(),
@@ -196,6 +204,7 @@ class CardStackWorld(SimWorld):
             params.fingertip_friction,
             params.impratio,
             _follower(params),
+            self.laser.xml(self.geometry),
         )
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
@@ -218,6 +227,8 @@ class CardStackWorld(SimWorld):
                     coarse_meshes=params.camera_coarse_meshes,
                 )
             },
+            rangefinders=(FRONT, BACK),
+            range_noise=self.laser.post(seed, params.timestep_s),
         )
         self._robot = MuJoCoHandArm(self.model, self.data, layout, self.truth.watch)
 

@@ -46,6 +46,8 @@ class StackGeometry:
     """How far the floor reaches past the leading edge."""
     contact_margin: float = 0.0
     """Card–card contacts act this far apart (MuJoCo pair margin): thicker for collisions."""
+    markers: bool = True
+    """Black strips on the cards' rear edges, for the camera."""
 
     @property
     def back_offset(self) -> float:
@@ -103,15 +105,20 @@ def _cards(g: StackGeometry, quat: str) -> str:
     mark = f"{g.marker_width / 2:.6g} {g.thickness / 2 + 1e-5:.6g} {g.height / 2 - 1e-4:.6g}"
     mark_pos = f"{-g.length / 2 + g.marker_width / 2:.6g} 0 0"
     bodies = []
+    marker = (
+        f"""
+    <geom type="box" size="{mark}" pos="{mark_pos}" rgba="0.02 0.02 0.02 1" contype="0"
+          conaffinity="0" mass="0"/>"""
+        if g.markers
+        else ""
+    )
     for i in range(g.count):
         bodies.append(
             f"""
   <body name="card{i}" pos="{_vec(g.card_centre(i))}" quat="{quat}">
     <freejoint name="card{i}"/>
     <geom name="card{i}" type="box" size="{half}" mass="{g.mass:.6g}" friction="0.1 0.005 0.0001"
-          rgba="0.96 0.96 0.94 1" {CARD_CONTYPE}/>
-    <geom type="box" size="{mark}" pos="{mark_pos}" rgba="0.02 0.02 0.02 1" contype="0"
-          conaffinity="0" mass="0"/>
+          rgba="0.96 0.96 0.94 1" {CARD_CONTYPE}/>{marker}
   </body>"""
         )
     return "".join(bodies)
@@ -252,7 +259,9 @@ def scene_xml(
     tip_friction: float,
     impratio: float = 10.0,
     follower: Follower | None = None,
+    extra: tuple[str, str] = ("", ""),
 ) -> str:
+    """``extra``: (worldbody elements, sensor elements) a world adds, e.g. the laser gauge."""
     quat = _vec(g.frame_quat())
     return f"""<mujoco model="card-stack">
   <compiler angle="radian" autolimits="true"/>
@@ -272,7 +281,11 @@ def scene_xml(
 {senoo_hand.hand_body(mount, tip_friction)}
 {_case(g, quat, case_friction, follower)}
 {_cards(g, quat)}
+{extra[0]}
   </worldbody>
+  <sensor>
+{extra[1]}
+  </sensor>
   <contact>
 {_pairs(frictions, 2 * timestep, g.contact_margin)}
   </contact>

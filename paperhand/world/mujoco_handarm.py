@@ -53,6 +53,10 @@ class Fingertip:
     """Geoms whose contact forces make up the fingertip's force reading."""
 
 
+RangeNoise = Callable[[str, float, float], float]
+"""(sensor, reading m, time s) -> reading: a range sensor's noise."""
+
+
 @dataclass(frozen=True)
 class HandArmLayout:
     """What the robot is made of, by MJCF names. Each joint has a motor of the same name."""
@@ -62,6 +66,9 @@ class HandArmLayout:
     gains: Mapping[str, PDGains]
     fingertips: Mapping[str, Fingertip] = field(default_factory=dict)
     cameras: Mapping[str, CameraSpec] = field(default_factory=dict)
+    rangefinders: tuple[str, ...] = ()
+    """MJCF ``rangefinder`` sensors readable with ``range_m``."""
+    range_noise: RangeNoise | None = None
     decision_period_s: float = 0.005
     control_period_s: float = 0.001
 
@@ -227,6 +234,15 @@ class MuJoCoHandArm(HandArm):
             force = frames[i].reshape(3, 3).T @ wrench[:3]
             total += -force if first[i] else force
         return total
+
+    # Range sensors -----------------------------------------------------------------------
+    def range_m(self, sensor: str) -> float:
+        """A rangefinder's reading (m) at the last physics step; −1 when its ray hits nothing."""
+        if sensor not in self.layout.rangefinders:
+            raise RobotError(f"{self.name} has no range sensor {sensor!r}")
+        reading = float(self.data.sensor(sensor).data[0])
+        noise = self.layout.range_noise
+        return reading if noise is None else noise(sensor, reading, self.time_s)
 
     # Cameras -----------------------------------------------------------------------------
     def camera_frame(self, camera: str) -> Frame:

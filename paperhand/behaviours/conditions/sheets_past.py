@@ -1,21 +1,28 @@
-"""``sheets_past``: how many sheets the stack camera sees past x_thd, against bounds."""
+"""``sheets_past``: how many sheets have passed x_thd, against bounds: counted by the stack
+camera from the edge markers (``sensor: camera``) or from the thickness the laser gauge reads
+where it crosses the fed sheets (``sensor: laser``; the world places its beams at x_thd)."""
 
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 from pydantic import Field, model_validator
 
-from paperhand.behaviours import stack_vision
+from paperhand.behaviours import stack_laser, stack_vision
 from paperhand.behaviours.base import Condition
 from paperhand.behaviours.registry import condition
+from paperhand.behaviours.stack_laser import LaserGauge
 from paperhand.behaviours.stack_vision import StackCamera
 
 
-class SheetsPastParams(StackCamera):
+class SheetsPastParams(StackCamera, LaserGauge):
     at_least: int | None = Field(None, ge=0, description="holds when the count is ≥ this")
     at_most: int | None = Field(None, ge=0, description="holds when the count is ≤ this")
-    x_thd_mm: float = Field(12.0, gt=0.0, le=200.0, description="threshold past the rest edge")
+    sensor: Literal["camera", "laser"] = Field("camera", description="what counts the sheets")
+    x_thd_mm: float = Field(
+        12.0, gt=0.0, le=200.0, description="camera: threshold past the rest edge"
+    )
 
     @model_validator(mode="after")
     def _bounded(self) -> SheetsPastParams:
@@ -41,10 +48,15 @@ class SheetsPast(Condition[SheetsPastParams]):
 
     def evaluate(self) -> tuple[bool, str]:
         p = self.params
-        strips = stack_vision.strips_past(self.context, p, p.x_thd_mm)
-        count = math.floor(strips + 0.5)
+        if p.sensor == "laser":
+            count, thickness = stack_laser.sheets_between(self.context, p)
+            seen = f"{thickness:.3f} mm thick at the laser"
+        else:
+            strips = stack_vision.strips_past(self.context, p, p.x_thd_mm)
+            count = math.floor(strips + 0.5)
+            seen = f"{strips:.2f} strips"
         self.context.signal("sheets_past", count)
         holds = (p.at_least is None or count >= p.at_least) and (
             p.at_most is None or count <= p.at_most
         )
-        return holds, f"{count} sheet(s) past x_thd ({strips:.2f} strips)"
+        return holds, f"{count} sheet(s) past x_thd ({seen})"

@@ -7,15 +7,23 @@ that same robot time. Each such event
 adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` reads, and is
 published as the signal ``sheets_seen_separated`` (the world's ``sheets_separated`` metric is
 the ground truth).
+
+With ``sensor: laser`` (cards without markers) the event is the laser gauge's count falling
+from one or more to none: the sheets past x_thd are gone, and the top sheet, which no return
+moves back, has left. (A top sheet that leaves while a second one is still past x_thd is
+counted when that one leaves.)
 """
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field
 
-from paperhand.behaviours import stack_vision
+from paperhand.behaviours import stack_laser, stack_vision
 from paperhand.behaviours.base import Condition
 from paperhand.behaviours.registry import condition
+from paperhand.behaviours.stack_laser import LaserGauge
 from paperhand.behaviours.stack_vision import StackCamera
 
 SEPARATED_KEY = "sheets_separated"
@@ -23,7 +31,8 @@ SIGHTED_KEY = "top_sheet_sighted"
 EVENT_KEY = "top_sheet_separated_at"
 
 
-class TopSheetSeparatedParams(StackCamera):
+class TopSheetSeparatedParams(StackCamera, LaserGauge):
+    sensor: Literal["camera", "laser"] = Field("camera", description="what sees the sheets")
     x_sep_mm: float = Field(62.0, gt=0.0, le=400.0, description="past this a sheet drops off")
     gone_margin_mm: float = Field(
         20.0, ge=0.0, description="gone means no marker past x_sep minus this margin"
@@ -39,6 +48,8 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
         p, memory, now = self.params, self.context.memory, self.now
         if memory.get(EVENT_KEY) == now:
             return True, "top sheet left the stack"
+        if p.sensor == "laser":
+            return self._by_laser()
         strips = stack_vision.strips_past(self.context, p, p.x_sep_mm)
         if strips >= p.min_strips:
             memory[SIGHTED_KEY] = True
@@ -48,8 +59,21 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
         near = stack_vision.strips_past(self.context, p, p.x_sep_mm - p.gone_margin_mm)
         if near >= p.min_strips:
             return False, f"top sheet back near x_sep ({near:.2f} strips)"
+        return self._separated()
+
+    def _by_laser(self) -> tuple[bool, str]:
+        count, thickness = stack_laser.sheets_between(self.context, self.params)
+        if count >= 1:
+            self.context.memory[SIGHTED_KEY] = True
+            return False, f"{count} sheet(s) at the laser ({thickness:.3f} mm)"
+        if not self.context.memory.get(SIGHTED_KEY, False):
+            return False, "no sheet at the laser"
+        return self._separated()
+
+    def _separated(self) -> tuple[bool, str]:
+        memory = self.context.memory
         memory[SIGHTED_KEY] = False
-        memory[EVENT_KEY] = now
+        memory[EVENT_KEY] = self.now
         memory[SEPARATED_KEY] = memory.get(SEPARATED_KEY, 0) + 1
         self.context.signal("sheets_seen_separated", memory[SEPARATED_KEY])
         return True, "top sheet left the stack"

@@ -8,10 +8,15 @@ description: >
   Physics at 0.5 ms, with card-card contacts acting 0.2 mm apart so that no card passes
   through its neighbour at that step, and impratio 1 (a third cheaper than 10; strokes drag
   the same cards in 18 of 20 friction draws). A damped follower plate (0.2 N) keeps the
-  thinning stack against the fingers (docs/sheet-separation.md).
+  thinning stack against the fingers (docs/sheet-separation.md). The sheets past x_thd are
+  counted by the camera from the edge markers, or with `--set sensor=laser` by the laser
+  thickness gauge of §6.2 (its beams at x_thd; cards touching read 0.2 mm apart, the contact
+  margin).
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
+  sensor: {type: string, default: camera, doc: "camera or laser"}
+  x_thd_mm: {type: number, default: 12.0}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
   follower_force_n: {type: number, default: 0.2}
@@ -23,6 +28,8 @@ world:
     friction_spread: "${mu_spread}"
     friction_distribution: uniform
     follower_force_n: "${follower_force_n}"
+    truth_x_thd_mm: "${x_thd_mm}"
+    laser_x_thd_mm: "${x_thd_mm}"
     timestep_s: 0.0005
     card_contact_margin_mm: 0.2
     impratio: 1
@@ -40,18 +47,19 @@ steps:
               - name: feed while one sheet at most is past x_thd
                 guard:
                   all:
-                    - {sheets_past: {at_most: 1}}
-                    - {not: top_sheet_separated}
+                    - sheets_past: &one_at_most
+                        {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2}
+                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2}}
                 steps:
                   - do: feed
                     with: {strokes: 1000}
-              - check: top_sheet_separated
+              - check: {top_sheet_separated: *seen}
               - name: return until one remains
                 repeat:
                   - do: return
-                until: {sheets_past: {at_most: 1}}
+                until: {sheets_past: *one_at_most}
                 max_iterations: 200
-        until: top_sheet_separated
+        until: {top_sheet_separated: *seen}
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100

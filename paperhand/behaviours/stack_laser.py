@@ -1,0 +1,41 @@
+"""The laser thickness gauge as the separation conditions see it (Senoo et al. §6.2): two
+range sensors facing each other across the fed sheets; the gap between them less both
+readings is the thickness of what lies between, and the thickness gives the sheet count."""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import Field
+
+from paperhand.behaviours.context import RunContext
+from paperhand.params import Params
+
+
+class LaserGauge(Params):
+    """Which sensors, and the gauge's calibration (the card-stack rig's defaults)."""
+
+    laser_front: str = "laser_front"
+    laser_back: str = "laser_back"
+    laser_gap_mm: float = Field(35.0, gt=0.0, description="distance between the two sensors")
+    sheet_thickness_mm: float = Field(0.2, gt=0.0, description="one sheet, as the gauge reads it")
+    sheet_spacing_mm: float = Field(
+        0.0, ge=0.0, description="space the gauge reads between touching sheets"
+    )
+
+
+def thickness_mm(context: RunContext, gauge: LaserGauge) -> float:
+    """What lies between the sensors (mm); 0 when either beam reaches no sheet."""
+    front = context.robot.range_m(gauge.laser_front)
+    back = context.robot.range_m(gauge.laser_back)
+    if front < 0.0 or back < 0.0:
+        return 0.0
+    return max(0.0, gauge.laser_gap_mm - 1000.0 * (front + back))
+
+
+def sheets_between(context: RunContext, gauge: LaserGauge) -> tuple[int, float]:
+    thickness = thickness_mm(context, gauge)
+    if thickness <= 0.0:
+        return 0, thickness
+    pitch = gauge.sheet_thickness_mm + gauge.sheet_spacing_mm
+    return math.floor((thickness + gauge.sheet_spacing_mm) / pitch + 0.5), thickness

@@ -1,0 +1,77 @@
+"""The laser thickness gauge (Senoo et al. §6.2): the count it reads agrees with ground truth,
+and it needs no edge markers."""
+
+import numpy as np
+import py_trees
+import pytest
+
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+from paperhand.behaviours import stack_laser, stack_vision
+from paperhand.behaviours.conditions.sheets_past import SheetsPast, SheetsPastParams
+from paperhand.behaviours.context import RunContext
+from paperhand.behaviours.primitives.feed import Feed, FeedParams
+from paperhand.behaviours.stack_laser import LaserGauge
+from paperhand.behaviours.stack_vision import StackCamera
+from paperhand.sheet import SheetSpec
+from paperhand.world.card_stack import CardStackParams, build
+
+STACK = SheetSpec(size_mm=(91, 55), kind="stack", count=20, thickness_mm=0.2, mass_g=1.5)
+GAUGE = LaserGauge(sheet_spacing_mm=0.2)
+
+
+def _world(top, **params):
+    frictions = tuple(top) + (0.4,) * (STACK.count - 1 - len(top))
+    world = build(
+        CardStackParams(
+            friction_values=frictions,
+            timestep_s=0.0005,
+            card_contact_margin_mm=0.2,
+            impratio=1,
+            follower_force_n=0.2,
+            **params,
+        ),
+        STACK,
+        seed=0,
+    )
+    return world, RunContext(robot=world.robot, sheet=STACK)
+
+
+def _past_laser(world):
+    """Cards whose leading edge is past the laser beams, by ground truth."""
+    _, lead = world.truth._rear_and_lead(world.data)
+    return int(np.count_nonzero(lead > world.geometry.leading_d + world.laser.past_edge))
+
+
+def _feed_and_read(world, context, strokes):
+    feed = Feed("feed", FeedParams(strokes=strokes))
+    feed.setup(context=context)
+    readings = []
+    while feed.status != py_trees.common.Status.SUCCESS:
+        feed.tick_once()
+        world.robot.advance()
+        if round(world.robot.time_s / 0.005) % 10 == 0:
+            readings.append((stack_laser.sheets_between(context, GAUGE)[0], _past_laser(world)))
+    return readings
+
+
+@pytest.mark.parametrize(("top", "most"), [((0.25,), 1), ((0.5, 0.25), 2)])
+def test_the_laser_count_agrees_with_ground_truth(top, most):
+    world, context = _world(top)
+    assert stack_laser.sheets_between(context, GAUGE) == (0, 0.0)
+    readings = _feed_and_read(world, context, 2)
+    agree = [seen == truth for seen, truth in readings]
+    assert np.mean(agree) > 0.9, readings
+    assert max(seen for seen, _ in readings) == most, readings
+
+
+def test_the_laser_counts_cards_without_markers():
+    world, context = _world((0.5, 0.25), markers=False)
+    assert stack_vision.strips_past(context, StackCamera(), 0.0) == 0.0
+    _feed_and_read(world, context, 2)
+    condition = SheetsPast(
+        "two", SheetsPastParams(at_least=2, sensor="laser", sheet_spacing_mm=0.2)
+    )
+    condition.setup(context=context)
+    condition.tick_once()
+    assert condition.status == py_trees.common.Status.SUCCESS
+    assert context.signals["sheets_past"] == 2
