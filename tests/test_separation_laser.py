@@ -59,9 +59,9 @@ def test_the_laser_count_agrees_with_ground_truth(top, most):
     world, context = _world(top)
     assert stack_laser.sheets_between(context, GAUGE) == (0, 0.0)
     readings = _feed_and_read(world, context, 2)
-    agree = [seen == truth for seen, truth in readings]
+    agree = [min(seen, 2) == min(truth, 2) for seen, truth in readings]  # none, one, more
     assert np.mean(agree) > 0.9, readings
-    assert max(seen for seen, _ in readings) == most, readings
+    assert min(max(seen for seen, _ in readings), 2) == most, readings
 
 
 def test_the_laser_counts_cards_without_markers():

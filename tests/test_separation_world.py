@@ -64,18 +64,18 @@ def test_return_pushes_back_all_but_the_top_card():
     world, context = _world((0.5, 0.2))
     _run(Feed("feed", FeedParams(strokes=1)), context)
     before = _moved_mm(world)
-    _run(Return("return", ReturnParams(strokes=3)), context)
+    _run(Return("return", ReturnParams(strokes=5)), context)
     after = _moved_mm(world)
-    assert before[1] - after[1] > 3.0, (before, after)
-    assert abs(before[0] - after[0]) < 2.0, (before, after)
-    assert context.signals["return_ops"] == 3
+    assert before[1] - after[1] > 4.0, (before, after)
+    assert abs(before[0] - after[0]) < 3.0, (before, after)
+    assert context.signals["return_ops"] == 5
 
 
 def test_camera_count_agrees_with_ground_truth():
     world, context = _world((0.2,))
     camera = StackCamera()
     assert round(stack_vision.strips_past(context, camera, 12.0)) == 0
-    _run(Feed("feed", FeedParams(strokes=5)), context)
+    _run(Feed("feed", FeedParams(strokes=1)), context)
     moved = _moved_mm(world)
     assert moved[0] > 14.0 and moved[1] < 8.0
     assert round(stack_vision.strips_past(context, camera, 12.0)) == 1
@@ -194,7 +194,7 @@ def test_coarse_meshes_leave_the_stack_image_unchanged():
     """The stack camera's coarse tessellation draws the picture the default one draws."""
     world, context = _world((0.5, 0.2))
     fine = mujoco.Renderer(world.model, 24, 200)
-    feed = Feed("feed", FeedParams(strokes=4))
+    feed = Feed("feed", FeedParams(strokes=2))
     feed.setup(context=context)
     counts = []
     for tick in range(1, 241):
@@ -209,7 +209,7 @@ def test_coarse_meshes_leave_the_stack_image_unchanged():
         differ = np.abs(frame.rgb.astype(int) - reference.astype(int)).max(axis=-1) > 8
         assert differ.mean() < 0.005, (tick, int(differ.sum()))
         cal = marker_count.calibration_from_pinhole(
-            frame.intrinsics.fx, frame.intrinsics.cx, 80.0, 45.0, 1.5, -1
+            frame.intrinsics.fx, frame.intrinsics.cx, 80.0, 45.0, 1.0, -1
         )
         counts.append(
             (

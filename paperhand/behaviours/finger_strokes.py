@@ -14,6 +14,13 @@ from paperhand.behaviours.context import RunContext
 from paperhand.robots.periodic import PeriodicStroke, Sinusoid
 
 MEMORY_KEY = "strokes"
+FEED_PRESS_KEY = "feed_press_posture"
+"""The boundary posture of the last feed stroke: where the feed finger presses the top sheet
+(returns hold it there, a little lighter, however many follow one another)."""
+SETTLED_RAD = 0.05
+"""A finger this close (every joint) to a stroke's boundary starts it with a short settle
+instead of an approach and lead-in: it is already on its path."""
+SETTLE_S = 0.02
 
 
 def running(context: RunContext, group: str) -> PeriodicStroke | None:
@@ -44,15 +51,23 @@ def start(
     strokes: int | None,
     approach_s: float,
     not_before_s: float = 0.0,
+    lead_in: bool = True,
 ) -> PeriodicStroke:
-    """Start ``strokes`` periods on ``group`` at its next boundary (after an approach)."""
+    """Start ``strokes`` periods on ``group`` at its next boundary (after an approach, entered
+    from the far side of the path with ``lead_in``)."""
     begin = max(stop(context, group, now), not_before_s)
     origin = rest_posture(context, group)
-    if running(context, group) is None or not np.allclose(origin, sinusoid.boundary_posture):
+    off = float(np.max(np.abs(origin - sinusoid.boundary_posture)))
+    if running(context, group) is None:
         approach = approach_s
-    else:
+    elif off < 1e-9:
         approach = 0.0
-    stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach, lead_in=strokes != 0)
+    elif off < SETTLED_RAD:
+        approach, lead_in = min(approach_s, SETTLE_S), False
+    else:
+        approach = approach_s
+    lead_in = lead_in and strokes != 0
+    stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach, lead_in=lead_in)
     context.memory[MEMORY_KEY][group] = stroke
     context.robot.set_joint_reference(group, stroke)
     return stroke

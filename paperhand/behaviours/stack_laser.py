@@ -34,8 +34,13 @@ def thickness_mm(context: RunContext, gauge: LaserGauge) -> float:
 
 
 def sheets_between(context: RunContext, gauge: LaserGauge) -> tuple[int, float]:
+    """(count, thickness mm). One sheet is told from more by a threshold halfway to two
+    sheets' thickness; a count above one is approximate, since sheets fed out past the stack
+    flare apart (a gap of a few tenths of a mm between them reads as more thickness)."""
     thickness = thickness_mm(context, gauge)
     if thickness <= 0.0:
         return 0, thickness
     pitch = gauge.sheet_thickness_mm + gauge.sheet_spacing_mm
-    return math.floor((thickness + gauge.sheet_spacing_mm) / pitch + 0.5), thickness
+    if thickness < gauge.sheet_thickness_mm + 0.5 * pitch:
+        return 1, thickness
+    return max(2, math.floor((thickness + gauge.sheet_spacing_mm) / pitch + 0.5)), thickness

@@ -26,7 +26,7 @@ class StackCamera(Params):
     camera_distance_mm: float = Field(80.0, gt=0.0, description="camera to the sheets' face")
     axis_x_mm: float = Field(45.0, description="where the optical axis meets x (rest rear edge 0)")
     feed_to_image_left: bool = Field(True, description="sheets move toward the image's left")
-    strip_width_mm: float = Field(1.5, gt=0.0, description="marker one sheet shows (stagger)")
+    strip_width_mm: float = Field(1.0, gt=0.0, description="marker one sheet shows (stagger)")
     dark_level: int = Field(60, ge=1, le=254, description="grey level below which is marker")
 
 

@@ -36,6 +36,9 @@ class StrokeParams(Params):
         0.0, description="phase (rad) at which strokes start and stop: the finger presses there"
     )
     approach_s: float = Field(0.08, gt=0.0, le=2.0, description="time to reach the boundary")
+    lead_in: bool = Field(
+        True, description="approach to the far side of the path, reach the boundary along it"
+    )
 
     @model_validator(mode="after")
     def _within_joint_limits(self) -> StrokeParams:
@@ -81,6 +84,9 @@ class ReturnStroke(StrokeParams):
 
     mp_offset_rad: float = -0.30
     ip_offset_rad: float = 1.30
-    boundary_rad: float = Field(2.452, description="phase where the tip presses the sheets")
+    boundary_rad: float = Field(
+        5.524, description="phase where the tip is farthest from the sheets: it rests clear"
+    )
+    lead_in: bool = False
     mp_amplitude_rad: float = Field(0.12, ge=0.0)
     ip_amplitude_rad: float = Field(0.20, ge=0.0)

@@ -46,12 +46,12 @@ class CardStackParams(Params):
     fingertip_friction: float = Field(1.5, gt=0.0, le=3.0, description="rubber vs card")
     press_depth_mm: float = Field(2.5, ge=0.5, le=6.0, description="feed tip into the face")
     contact_from_edge_mm: float = Field(
-        9.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
+        10.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
     )
     lean_deg: float = Field(20.0, ge=0.0, le=30.0, description="back onto the wall")
-    stagger_mm: float = Field(1.5, gt=0.0, le=5.0, description="card i+1 behind card i")
+    stagger_mm: float = Field(1.0, gt=0.0, le=5.0, description="card i+1 behind card i")
     floor_overhang_mm: float = Field(
-        22.0, ge=10.0, le=200.0, description="floor past the leading edge; beyond it, the bin"
+        15.0, ge=10.0, le=200.0, description="floor past the leading edge; beyond it, the bin"
     )
     truth_x_thd_mm: float = Field(
         12.0, gt=0.0, description="ground truth counts sheets fed at once past this (= x_thd)"

@@ -33,7 +33,7 @@ EVENT_KEY = "top_sheet_separated_at"
 
 class TopSheetSeparatedParams(StackCamera, LaserGauge):
     sensor: Literal["camera", "laser"] = Field("camera", description="what sees the sheets")
-    x_sep_mm: float = Field(62.0, gt=0.0, le=400.0, description="past this a sheet drops off")
+    x_sep_mm: float = Field(55.0, gt=0.0, le=400.0, description="past this a sheet drops off")
     gone_margin_mm: float = Field(
         20.0, ge=0.0, description="gone means no marker past x_sep minus this margin"
     )

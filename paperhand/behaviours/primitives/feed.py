@@ -23,7 +23,9 @@ class FeedParams(FeedStroke):
         "or go straight back to the boundary posture (§6.2: return earlier on overlap)",
     )
     return_rest_rad: tuple[float, float] = Field(
-        (-0.40, 1.40), description="(MP, IP) where the return finger waits, clear of the sheets"
+        (-0.2174, 1.4451),
+        description="(MP, IP) where the return finger waits, clear of the sheets: the boundary "
+        "of its Table 1 stroke",
     )
 
     @model_validator(mode="after")
@@ -44,8 +46,9 @@ class Feed(Primitive[FeedParams]):
     def start(self) -> None:
         p, ctx = self.params, self.context
         self.counted = 0
+        ctx.memory[finger_strokes.FEED_PRESS_KEY] = p.sinusoid().boundary_posture
         self.stroke = finger_strokes.start(
-            ctx, FEED, p.sinusoid(), self.now, p.strokes, p.approach_s
+            ctx, FEED, p.sinusoid(), self.now, p.strokes, p.approach_s, lead_in=p.lead_in
         )
         finger_strokes.hold(ctx, RETURN, np.array(p.return_rest_rad), self.now, p.approach_s)
 

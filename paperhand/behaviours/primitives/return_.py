@@ -34,10 +34,13 @@ class Return(Primitive[ReturnParams]):
         p, ctx = self.params, self.context
         self.counted = 0
         feed_at_rest = finger_strokes.stop(ctx, FEED, self.now)
-        hold = finger_strokes.rest_posture(ctx, FEED) + np.array([0.0, p.feed_lift_rad])
+        pressing = ctx.memory.get(
+            finger_strokes.FEED_PRESS_KEY, finger_strokes.rest_posture(ctx, FEED)
+        )
+        hold = pressing + np.array([0.0, p.feed_lift_rad])
         finger_strokes.hold(ctx, FEED, hold, self.now, p.approach_s)
         self.stroke = finger_strokes.start(
-            ctx, RETURN, p.sinusoid(), self.now, p.strokes, p.approach_s, feed_at_rest
+            ctx, RETURN, p.sinusoid(), self.now, p.strokes, p.approach_s, feed_at_rest, p.lead_in
         )
 
     def step(self) -> Status:

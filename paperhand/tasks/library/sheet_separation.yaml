@@ -16,7 +16,7 @@ robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
   sensor: {type: string, default: camera, doc: "camera or laser"}
-  x_thd_mm: {type: number, default: 12.0}
+  x_thd_mm: {type: number, default: 15.0}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
   follower_force_n: {type: number, default: 0.2}
