@@ -1,28 +1,27 @@
 schema: paperhand/task@1
 name: sheet-separation-fast
 description: >
-  The faster strategy Senoo et al. propose in §6.2, as far as it helped in simulation: the
-  trajectory switches with the overlap state. While at most one sheet is past x_thd the feed
-  finger makes long strokes (MP amplitude 0.18 rad instead of Table 1's 0.10, with the hand
-  pressing the stack 0.5 mm instead of 2.5 mm so that the longer stroke does not press
-  harder); on overlap it stops on the next stroke boundary and the return finger makes
-  Table 1 strokes until one sheet remains. Card–card contacts act 0.2 mm apart, so that the
-  harder strokes cannot push a card through its neighbour; a damped follower plate (0.2 N) keeps
-  the thinning stack against the fingers. Written only with the task language.
+  The faster routine Senoo et al. propose in §6.2: the overlap is judged continuously during
+  the stroke (the guard checks the count every 5 ms tick), a long stroke is kept while one
+  sheet at most is past x_thd (Table 1's feed with the IP amplitude raised from 0.30 to
+  `feed_ip_amplitude_rad`: the tip slides about a third of a card along the face), and when a
+  second sheet passes x_thd the stroke is left at once for the early return to its boundary
+  (`finish_stroke: false`), the return finger making Table 1 strokes until one sheet remains.
+  Physics as in sheet-separation. Sheets past x_thd are counted by the camera (edge markers)
+  or with `--set sensor=laser` by the laser thickness gauge. Written only with the task
+  language.
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
+  sensor: {type: string, default: camera, doc: "camera or laser"}
+  markers: {type: boolean, default: true}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
   follower_force_n: {type: number, default: 0.2}
   timeout_s: {type: number, default: 120}
-  x_thd_mm: {type: number, default: 12.0}
-  feed_mp_amplitude_rad: {type: number, default: 0.18}
-  feed_omega_rad_s: {type: number, default: 25.133}
-  return_omega_rad_s: {type: number, default: 25.133}
-  press_depth_mm: {type: number, default: 0.5}
-  card_contact_margin_mm: {type: number, default: 0.2}
-  finish_stroke_on_overlap: {type: boolean, default: true}
+  x_thd_mm: {type: number, default: 15.0}
+  feed_ip_amplitude_rad: {type: number, default: 0.45}
+  finish_stroke_on_overlap: {type: boolean, default: false}
 world:
   name: card-stack
   with:
@@ -31,8 +30,10 @@ world:
     friction_distribution: uniform
     follower_force_n: "${follower_force_n}"
     truth_x_thd_mm: "${x_thd_mm}"
-    press_depth_mm: "${press_depth_mm}"
-    card_contact_margin_mm: "${card_contact_margin_mm}"
+    laser_x_thd_mm: "${x_thd_mm}"
+    markers: "${markers}"
+    timestep_s: 0.0005
+    card_contact_margin_mm: 0.2
     impratio: 1
 stack:
   size_mm: [91, 55]
@@ -48,23 +49,22 @@ steps:
               - name: long strokes while one sheet at most is past x_thd
                 guard:
                   all:
-                    - {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
-                    - {not: top_sheet_separated}
+                    - sheets_past: &one_at_most
+                        {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2}
+                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, gone_margin_mm: 10}}
                 steps:
                   - do: feed
                     with:
                       strokes: 1000
-                      mp_amplitude_rad: "${feed_mp_amplitude_rad}"
-                      omega_rad_s: "${feed_omega_rad_s}"
+                      ip_amplitude_rad: "${feed_ip_amplitude_rad}"
                       finish_stroke: "${finish_stroke_on_overlap}"
-              - check: top_sheet_separated
+              - check: {top_sheet_separated: *seen}
               - name: return until one remains
                 repeat:
                   - do: return
-                    with: {omega_rad_s: "${return_omega_rad_s}"}
-                until: {sheets_past: {at_most: 1, x_thd_mm: "${x_thd_mm}"}}
+                until: {sheets_past: *one_at_most}
                 max_iterations: 200
-        until: top_sheet_separated
+        until: {top_sheet_separated: *seen}
         max_iterations: 200
     until: {sheets_separated: {at_least: "${sheets}"}}
     max_iterations: 100
