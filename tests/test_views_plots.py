@@ -5,8 +5,10 @@ from __future__ import annotations
 import matplotlib.image
 from _trace_double import ScriptedHand, run, sample_tree
 
+from paperhand.session import run as run_task
+from paperhand.trace.reader import read_trace
 from paperhand.trace.writer import TraceWriter
-from paperhand.views.plots import plot_run
+from paperhand.views.plots import _stack_frame, plot_run
 
 
 def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):
@@ -30,3 +32,19 @@ def test_plots_of_a_time_window(tmp_path):
     paths = plot_run(tmp_path, tmp_path / "window", window_s=(0.0, 0.2))
     assert "corner_distance.png" not in {path.name for path in paths}
     assert len(paths) == 4
+
+
+def test_a_separation_run_draws_senoo_figures_in_the_stack_frame(tmp_path):
+    run_task(
+        "sheet-separation",
+        seed=1,
+        out_dir=tmp_path,
+        overrides={"timeout_s": "0.6"},
+        observers=lambda folder: [TraceWriter(folder, frame_rate_hz=0)],
+    )
+    names = {path.name for path in plot_run(tmp_path)}
+    assert {"senoo_fig10_11.png", "senoo_fig12.png"} <= names
+    feed = _stack_frame(read_trace(tmp_path), "feed")
+    pressing = feed[:, 1].min()
+    assert 0.0 < pressing < 6.0, pressing  # the tip centre a radius or less off the face
+    assert feed[:, 0].max() - feed[:, 0].min() > 20.0  # it strokes along the cards

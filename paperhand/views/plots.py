@@ -1,7 +1,12 @@
 """PNG figures of a run, drawn like the seeds' own (matplotlib, Agg backend).
 
-- ``fingertip_y.png``: overlap detection and fingertip y over time (Senoo et al. Figs. 10–11)
-- ``fingertip_xy.png``: each fingertip's path in the x–y plane (Senoo et al. Fig. 12)
+- ``fingertip_y.png``: overlap detection and fingertip y over time, hand frame
+- ``fingertip_xy.png``: each fingertip's path in the x–y plane, hand frame
+- ``senoo_fig10_11.png`` (runs of the Senoo hand): overlap signal and both fingertips' y in
+  the stack's frame (x along the cards from the top card's rest leading edge, y along the face
+  normal from the front face), as Senoo et al. 2024 Figs. 10–11
+- ``senoo_fig12.png`` (runs of the Senoo hand): the feed fingertip's path in that x–y plane,
+  with the stack's face, as Senoo et al. 2024 Fig. 12
 - ``fingertip_force_z.png``: force and position along z of each fingertip, with the impedance
   controller's set-points when published (Namiki & Yokosawa Fig. 10)
 - ``corner_distance.png``: corner distances and errors over time (folds)
@@ -63,13 +68,13 @@ def _fingertip_y(trace: Trace) -> Figure | None:
             axis.step(trace.times, values, where="post", label=name)
         axis.set_ylabel("sheets / overlap")
         axis.legend(loc="upper right", fontsize="small")
-        axis.set_title("Overlap detection (Senoo Fig. 10)")
+        axis.set_title("Overlap detection")
     axis = axes[-1, 0]
     for name in trace.fingertips:
         axis.plot(trace.times, trace.fingertip(name)[0][:, 1] * 1000, label=name)
     axis.set_xlabel("time [s]")
     axis.set_ylabel("fingertip y [mm]")
-    axis.set_title("Fingertip y over time (Senoo Fig. 11)")
+    axis.set_title("Fingertip y over time (hand frame)")
     axis.legend(loc="upper right", fontsize="small")
     return figure
 
@@ -86,8 +91,61 @@ def _fingertip_xy(trace: Trace) -> Figure | None:
         axis.set_aspect("equal", adjustable="datalim")
         axis.set_xlabel("x [mm]")
         axis.set_ylabel("y [mm]")
-        axis.set_title(f"{name}: x–y path (Senoo Fig. 12)")
+        axis.set_title(f"{name}: x–y path (hand frame)")
         axis.legend(fontsize="small")
+    return figure
+
+
+SENOO = "Senoo et al. 2024"
+
+
+def _stack_frame(trace: Trace, name: str) -> np.ndarray | None:
+    """A fingertip's (x, y) in mm in the card stack's frame, for runs of the Senoo hand."""
+    if trace.header.get("robot") != "senoo-hand" or name not in trace.fingertips:
+        return None
+    from paperhand.world.card_stack import stack_frame_mm
+
+    return stack_frame_mm(trace.fingertip(name)[0])
+
+
+def _senoo_overlap_y(trace: Trace) -> Figure | None:
+    tips = {name: _stack_frame(trace, name) for name in ("feed", "return")}
+    if any(path is None for path in tips.values()):
+        return None
+    overlap = _overlap(trace)
+    figure, axes = _subplots(2, 1, (8, 5.8), sharex=True, height_ratios=[1, 2])
+    axis = axes[0, 0]
+    for name, values in overlap:
+        axis.step(trace.times, values, where="post", label=name)
+    axis.set_ylabel("overlap (1: two or more)")
+    axis.set_title(f"Detection of multiple sheets ({SENOO}, Fig. 10)")
+    if overlap:
+        axis.legend(loc="upper right", fontsize="small")
+    axis = axes[1, 0]
+    for name, path in tips.items():
+        axis.plot(trace.times, path[:, 1], label=f"{name} finger")
+    axis.axhline(0.0, color="0.5", linewidth=0.6)
+    axis.set_xlabel("time [s]")
+    axis.set_ylabel("fingertip y [mm] (0: stack face)")
+    axis.set_title(f"Time response of the fingertip motion ({SENOO}, Fig. 11)")
+    axis.legend(loc="upper right", fontsize="small")
+    return figure
+
+
+def _senoo_xy(trace: Trace) -> Figure | None:
+    path = _stack_frame(trace, "feed")
+    if path is None:
+        return None
+    figure, axes = _subplots(1, 1, (7, 5))
+    axis = axes[0, 0]
+    axis.plot(path[:, 0], path[:, 1], linewidth=0.8, label="feed fingertip")
+    axis.plot(path[:1, 0], path[:1, 1], "o", label="start")
+    axis.axhline(0.0, color="0.5", linewidth=0.6, label="stack face")
+    axis.set_aspect("equal", adjustable="datalim")
+    axis.set_xlabel("x [mm] along the cards (0: rest leading edge)")
+    axis.set_ylabel("y [mm] (0: stack face)")
+    axis.set_title(f"Feed fingertip path in the x–y plane ({SENOO}, Fig. 12)")
+    axis.legend(fontsize="small")
     return figure
 
 
@@ -133,6 +191,8 @@ def _panels(trace: Trace, names: list[str], title: str) -> Figure | None:
 FIGURES: dict[str, Callable[[Trace], Figure | None]] = {
     "fingertip_y": _fingertip_y,
     "fingertip_xy": _fingertip_xy,
+    "senoo_fig10_11": _senoo_overlap_y,
+    "senoo_fig12": _senoo_xy,
     "fingertip_force_z": _force_z,
     "corner_distance": lambda trace: _panels(
         trace, _signals(trace, CORNER_PREFIXES), "Corner distance over time"),
@@ -145,7 +205,8 @@ def plot_run(run_dir: str | os.PathLike[str],
              window_s: tuple[float, float] | None = None) -> list[Path]:
     """Draw the figures of a traced run into ``out_dir`` (default ``RUN_DIR/plots``).
 
-    ``window_s=(9, 13)`` draws only that stretch of robot time (Senoo Fig. 11 shows 9–13 s).
+    ``window_s=(9, 13)`` draws only that stretch of robot time (Senoo et al. 2024 Fig. 11
+    shows 9–13 s).
     """
     trace = read_trace(run_dir)
     target = Path(out_dir) if out_dir is not None else trace.directory / "plots"

@@ -32,6 +32,18 @@ middle of the path's flank along the face), in the stack's (d, n) coordinates, m
 LINE_YAW_RAD = math.radians(-10.0)
 
 
+def stack_frame_mm(points_m: np.ndarray, press_depth_mm: float = 2.5) -> np.ndarray:
+    """Hand-frame points (m, N×3) as (x, y) in mm in the stack's frame with the default
+    placement: x along the cards from the top card's rest leading edge, y along the face
+    normal from the front face at the fingers' height (the feed finger's side positive)."""
+    d = np.array([math.cos(LINE_YAW_RAD), math.sin(LINE_YAW_RAD)])
+    n = np.array([-math.sin(LINE_YAW_RAD), math.cos(LINE_YAW_RAD)])
+    face = FEED_CONTACT_N - senoo_hand.FINGERTIP_RADIUS_M + press_depth_mm / 1000.0
+    edge = FEED_CONTACT_D + CardStackParams.model_fields["contact_from_edge_mm"].default / 1000.0
+    xy = np.asarray(points_m)[:, :2]
+    return np.column_stack([xy @ d - edge, xy @ n - face]) * 1000.0
+
+
 class CardStackParams(Params):
     """World parameters; ``count`` and sizes come from the task's ``stack:``."""
 
