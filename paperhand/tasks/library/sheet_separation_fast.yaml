@@ -13,10 +13,13 @@ description: >
 robot: senoo-hand
 params:
   sheets: {type: integer, default: 7}
+  cards: {type: integer, default: 20}
+  stagger_mm: {type: number, default: 1.0, doc: "card i+1 behind card i; the camera's strip width"}
   sensor: {type: string, default: camera, doc: "camera or laser"}
   markers: {type: boolean, default: true}
   mu0: {type: number, default: 0.35}
   mu_spread: {type: number, default: 0.1}
+  mu_distribution: {type: string, default: uniform, doc: "uniform or normal"}
   follower_force_n: {type: number, default: 0.2}
   timeout_s: {type: number, default: 120}
   x_thd_mm: {type: number, default: 15.0}
@@ -27,7 +30,8 @@ world:
   with:
     friction_mu0: "${mu0}"
     friction_spread: "${mu_spread}"
-    friction_distribution: uniform
+    friction_distribution: "${mu_distribution}"
+    stagger_mm: "${stagger_mm}"
     follower_force_n: "${follower_force_n}"
     truth_x_thd_mm: "${x_thd_mm}"
     laser_x_thd_mm: "${x_thd_mm}"
@@ -37,7 +41,7 @@ world:
     impratio: 1
 stack:
   size_mm: [91, 55]
-  count: 20
+  count: "${cards}"
   thickness_mm: 0.2
   mass_g: 1.5
 steps:
@@ -50,8 +54,8 @@ steps:
                 guard:
                   all:
                     - sheets_past: &one_at_most
-                        {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2}
-                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, gone_margin_mm: 10}}
+                        {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
+                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, gone_margin_mm: 10, strip_width_mm: "${stagger_mm}"}}
                 steps:
                   - do: feed
                     with:
