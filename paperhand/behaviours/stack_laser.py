@@ -24,20 +24,24 @@ class LaserGauge(Params):
     )
 
 
-def thickness_mm(context: RunContext, gauge: LaserGauge) -> float:
-    """What lies between the sensors (mm); 0 when either beam reaches no sheet."""
-    front = context.robot.range_m(gauge.laser_front)
-    back = context.robot.range_m(gauge.laser_back)
+def thickness_mm(context: RunContext, gauge: LaserGauge, pair: tuple[str, str] | None = None) -> float:
+    """What lies between a pair of sensors (mm, by default the gauge's own); 0 when either
+    beam reaches no sheet."""
+    front_name, back_name = pair or (gauge.laser_front, gauge.laser_back)
+    front = context.robot.range_m(front_name)
+    back = context.robot.range_m(back_name)
     if front < 0.0 or back < 0.0:
         return 0.0
     return max(0.0, gauge.laser_gap_mm - 1000.0 * (front + back))
 
 
-def sheets_between(context: RunContext, gauge: LaserGauge) -> tuple[int, float]:
+def sheets_between(
+    context: RunContext, gauge: LaserGauge, pair: tuple[str, str] | None = None
+) -> tuple[int, float]:
     """(count, thickness mm). One sheet is told from more by a threshold halfway to two
     sheets' thickness; a count above one is approximate, since sheets fed out past the stack
     flare apart (a gap of a few tenths of a mm between them reads as more thickness)."""
-    thickness = thickness_mm(context, gauge)
+    thickness = thickness_mm(context, gauge, pair)
     if thickness <= 0.0:
         return 0, thickness
     pitch = gauge.sheet_thickness_mm + gauge.sheet_spacing_mm

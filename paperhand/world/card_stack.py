@@ -21,7 +21,7 @@ from paperhand.robots import senoo_hand
 from paperhand.robots.pd import PDGains
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldSpec, register_world
-from paperhand.world.card_stack_laser import BACK, FRONT, LaserRig
+from paperhand.world.card_stack_laser import NAMES, LaserRig
 from paperhand.world.card_stack_scene import CameraRig, Follower, StackGeometry, scene_xml
 from paperhand.world.card_stack_truth import StackTruth
 from paperhand.world.mujoco_handarm import CameraSpec, Fingertip, HandArmLayout, MuJoCoHandArm
@@ -95,6 +95,9 @@ class CardStackParams(Params):
     )
     laser_x_thd_mm: float = Field(
         12.0, gt=0.0, le=40.0, description="laser beams this far past the rest leading edge"
+    )
+    laser_sep_mm: float = Field(
+        55.0, gt=0.0, le=80.0, description="second laser pair past the rest leading edge"
     )
     laser_noise_um: float = Field(20.0, ge=0.0, le=200.0, description="laser noise σ per sensor")
     markers: bool = Field(True, description="black edge markers on the cards (for the camera)")
@@ -205,7 +208,11 @@ class CardStackWorld(SimWorld):
             height=params.camera_band_height_mm / 1000.0,
             mm_per_px=mm_per_px,
         )
-        self.laser = LaserRig(params.laser_x_thd_mm / 1000.0, noise=params.laser_noise_um * 1e-6)
+        self.laser = LaserRig(
+            params.laser_x_thd_mm / 1000.0,
+            params.laser_sep_mm / 1000.0,
+            noise=params.laser_noise_um * 1e-6,
+        )
         self.xml = scene_xml(
             self.geometry,
             senoo_hand.HandMount(),
@@ -239,7 +246,7 @@ class CardStackWorld(SimWorld):
                     coarse_meshes=params.camera_coarse_meshes,
                 )
             },
-            rangefinders=(FRONT, BACK),
+            rangefinders=NAMES,
             range_noise=self.laser.post(seed, params.timestep_s),
         )
         self._robot = MuJoCoHandArm(self.model, self.data, layout, self.truth.watch)

@@ -5,7 +5,8 @@ Each is a MuJoCo ``rangefinder`` on a site of the world body (so its ray ignores
 sees cards and fingers only), looking along the cards' normal; the front one from in front of
 the top card's face, the back one from behind the stack's back face, both where the beams
 cross the card plane ``past_edge`` beyond the top card's rest leading edge, ``height`` up the
-cards (between the fingers' plane and the case's upper wall). With nothing between them
+cards (between the fingers' plane and the case's upper wall); a third, in front only,
+``sep_past_edge`` beyond the edge, where a sheet reaches just before it drops. With nothing between them
 neither ray hits a card; with cards between them, the gap less both readings is the thickness
 of what was fed. Readings carry Gaussian noise (``noise`` m, tens of µm as the paper says of
 such sensors) drawn from (seed, sensor, physics step) alone.
@@ -22,12 +23,21 @@ import numpy as np
 from paperhand.world.card_stack_scene import StackGeometry
 
 FRONT, BACK = "laser_front", "laser_back"
+SEP = "laser_sep"
+"""A third sensor farther out, in front, where only a sheet about to drop reaches (x_sep): it
+detects a sheet by the step in distance (out there sheets lean back toward the upper wall, so
+a thickness reading would need a sensor inside the wall)."""
+
+
+NAMES = (FRONT, BACK, SEP)
 
 
 @dataclass(frozen=True)
 class LaserRig:
     past_edge: float
     """Where the beams cross the card plane, beyond the top card's rest leading edge (m)."""
+    sep_past_edge: float = 0.055
+    """Where the second pair's beams cross it (m)."""
     height: float = 0.031
     """Up the card face (m): the back beam stays above the fingers (z ≤ 26 mm) and below the
     case's upper wall (from 32 mm)."""
@@ -42,21 +52,21 @@ class LaserRig:
         """Distance between the two sensors (m), the rig's calibration."""
         return self.front_standoff + self.back_standoff
 
-    def crossing(self, g: StackGeometry) -> np.ndarray:
-        along = g.leading_d + self.past_edge
+    def crossing(self, g: StackGeometry, past_edge: float) -> np.ndarray:
+        along = g.leading_d + past_edge
         offset = g.front_offset
         n = (offset - self.height * np.sin(g.lean)) / np.cos(g.lean)
         return along * g.d + n * g.n + np.array([0.0, 0.0, self.height])
 
     def xml(self, g: StackGeometry) -> tuple[str, str]:
         """(worldbody sites, sensor elements)."""
-        on_face = self.crossing(g)
         sites = []
-        for name, standoff, axis in (
-            (FRONT, self.front_standoff, -g.normal),
-            (BACK, -self.back_standoff, g.normal),
+        for name, past_edge, standoff, axis in (
+            (FRONT, self.past_edge, self.front_standoff, -g.normal),
+            (BACK, self.past_edge, -self.back_standoff, g.normal),
+            (SEP, self.sep_past_edge, self.front_standoff, -g.normal),
         ):
-            pos = on_face + standoff * g.normal
+            pos = self.crossing(g, past_edge) + standoff * g.normal
             x_axis = g.d
             y_axis = np.cross(axis, x_axis)
             sites.append(
@@ -65,7 +75,7 @@ class LaserRig:
                 f'group="5"/>'
             )
         sensors = "\n".join(
-            f'    <rangefinder name="{name}" site="{name}"/>' for name in (FRONT, BACK)
+            f'    <rangefinder name="{name}" site="{name}"/>' for name in NAMES
         )
         return "\n".join(sites), sensors
 

@@ -8,10 +8,10 @@ adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` r
 published as the signal ``sheets_seen_separated`` (the world's ``sheets_separated`` metric is
 the ground truth).
 
-With ``sensor: laser`` (cards without markers) the event is the laser gauge's count falling
-from one or more to none: the sheets past x_thd are gone, and the top sheet, which no return
-moves back, has left. (A top sheet that leaves while a second one is still past x_thd is
-counted when that one leaves.)
+With ``sensor: laser`` (cards without markers) the laser sensor where a sheet reaches just
+before it drops (the world's ``laser_sep_mm``) plays the part of x_sep: a sheet is there when
+the sensor reads a distance step (anything nearer than ``sep_range_mm``); the event is a sheet
+there and then, for ``sep_gone_s``, none.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from paperhand.behaviours import stack_laser, stack_vision
+from paperhand.behaviours import stack_vision
 from paperhand.behaviours.base import Condition
 from paperhand.behaviours.registry import condition
 from paperhand.behaviours.stack_laser import LaserGauge
@@ -29,10 +29,14 @@ from paperhand.behaviours.stack_vision import StackCamera
 SEPARATED_KEY = "sheets_separated"
 SIGHTED_KEY = "top_sheet_sighted"
 EVENT_KEY = "top_sheet_separated_at"
+LAST_SEEN_KEY = "top_sheet_last_seen_at"
 
 
 class TopSheetSeparatedParams(StackCamera, LaserGauge):
     sensor: Literal["camera", "laser"] = Field("camera", description="what sees the sheets")
+    laser_sep: str = "laser_sep"
+    sep_range_mm: float = Field(42.0, gt=0.0, description="laser_sep: a sheet nearer than this")
+    sep_gone_s: float = Field(0.05, ge=0.0, description="laser_sep: no sheet for this long")
     x_sep_mm: float = Field(55.0, gt=0.0, le=400.0, description="past this a sheet drops off")
     gone_margin_mm: float = Field(
         20.0, ge=0.0, description="gone means no marker past x_sep minus this margin"
@@ -62,12 +66,16 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
         return self._separated()
 
     def _by_laser(self) -> tuple[bool, str]:
-        count, thickness = stack_laser.sheets_between(self.context, self.params)
-        if count >= 1:
-            self.context.memory[SIGHTED_KEY] = True
-            return False, f"{count} sheet(s) at the laser ({thickness:.3f} mm)"
-        if not self.context.memory.get(SIGHTED_KEY, False):
-            return False, "no sheet at the laser"
+        p, memory = self.params, self.context.memory
+        reading = 1000.0 * self.context.robot.range_m(p.laser_sep)
+        if 0.0 < reading < p.sep_range_mm:
+            memory[SIGHTED_KEY] = True
+            memory[LAST_SEEN_KEY] = self.now
+            return False, f"a sheet at the x_sep laser ({reading:.2f} mm)"
+        if not memory.get(SIGHTED_KEY, False):
+            return False, "no sheet at the x_sep laser"
+        if self.now - memory.get(LAST_SEEN_KEY, self.now) < p.sep_gone_s:
+            return False, "the sheet at the x_sep laser may be back"
         return self._separated()
 
     def _separated(self) -> tuple[bool, str]:
