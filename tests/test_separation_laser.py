@@ -8,6 +8,10 @@ import pytest
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours import stack_laser, stack_vision
 from paperhand.behaviours.conditions.sheets_past import SheetsPast, SheetsPastParams
+from paperhand.behaviours.conditions.top_sheet_separated import (
+    TopSheetSeparated,
+    TopSheetSeparatedParams,
+)
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.primitives.feed import Feed, FeedParams
 from paperhand.behaviours.stack_laser import LaserGauge
@@ -75,3 +79,19 @@ def test_the_laser_counts_cards_without_markers():
     condition.tick_once()
     assert condition.status == py_trees.common.Status.SUCCESS
     assert context.signals["sheets_past"] == 2
+
+
+def test_the_laser_sees_the_top_card_leave_once():
+    world, context = _world((0.25,), markers=False)
+    feed = Feed("feed", FeedParams(strokes=3, ip_amplitude_rad=0.45))
+    feed.setup(context=context)
+    seen = TopSheetSeparated("left", TopSheetSeparatedParams(sensor="laser"))
+    seen.setup(context=context)
+    events = 0
+    while feed.status != py_trees.common.Status.SUCCESS:
+        feed.tick_once()
+        seen.tick_once()
+        events += seen.status == py_trees.common.Status.SUCCESS
+        world.robot.advance()
+    assert list(world.truth.out_at) == [0], world.truth.out_at
+    assert events == 1 and context.memory["sheets_separated"] == 1
