@@ -34,6 +34,7 @@ world:
     follower_force_n: "${follower_force_n}"
     truth_x_thd_mm: "${x_thd_mm}"
     laser_x_thd_mm: "${x_thd_mm}"
+    laser_sep_mm: 58
     timestep_s: 0.0005
     card_contact_margin_mm: 0.2
     impratio: 1
@@ -53,7 +54,7 @@ steps:
                   all:
                     - sheets_past: &one_at_most
                         {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
-                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}}
+                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}", sep_gone_s: 0.25}}
                 steps:
                   - do: feed
                     with: {strokes: 1000}
