@@ -8,9 +8,10 @@ from pathlib import Path
 import matplotlib.image
 from _trace_double import ScriptedHand, run, sample_tree
 
+from paperhand.session import run as run_task
 from paperhand.trace.reader import read_trace
 from paperhand.trace.writer import TraceWriter
-from paperhand.views.plots import FIGURES, plot_run
+from paperhand.views.plots import FIGURES, _stack_frame, plot_run
 
 
 def test_plot_run_draws_the_figures_the_trace_has_data_for(tmp_path):
@@ -57,3 +58,19 @@ def test_every_signal_the_trace_format_lists_as_published_is_published():
         for name in re.findall(r"`([a-z_]+(?:XY)?[a-z_]*)`", row.split("|")[1]):
             pattern = re.escape(name).replace("XY", r"\{[^}]+\}\{[^}]+\}")
             assert re.search(rf"[\"'f]+{pattern}[\"']", source), name
+
+
+def test_a_separation_run_draws_senoo_figures_in_the_stack_frame(tmp_path):
+    run_task(
+        "sheet-separation",
+        seed=1,
+        out_dir=tmp_path,
+        overrides={"timeout_s": "0.6"},
+        observers=lambda folder: [TraceWriter(folder, frame_rate_hz=0)],
+    )
+    names = {path.name for path in plot_run(tmp_path)}
+    assert {"senoo_fig10_11.png", "senoo_fig12.png"} <= names
+    feed = _stack_frame(read_trace(tmp_path), "feed")
+    pressing = feed[:, 1].min()
+    assert 0.0 < pressing < 6.0, pressing  # the tip centre a radius or less off the face
+    assert feed[:, 0].max() - feed[:, 0].min() > 20.0  # it strokes along the cards
