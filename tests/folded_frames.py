@@ -17,6 +17,7 @@ import numpy as np
 from doubles import ScriptedHandArm
 
 from paperhand.palette import RGB
+from paperhand.perception.fold_model import clip
 from paperhand.robots.interface import CameraIntrinsics, Frame, Pose
 from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 
@@ -91,18 +92,6 @@ class Scene:
         return Frame("overhead", time_s, rgb, intr, depth)
 
 
-def _clip(polygon: np.ndarray, point: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """The part of a convex polygon with ``(p - point) @ normal >= 0``."""
-    out = []
-    for a, b in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
-        da, db = (a - point) @ normal, (b - point) @ normal
-        if da >= 0:
-            out.append(a)
-        if da * db < 0:
-            out.append(a + (b - a) * da / (da - db))
-    return np.array(out).reshape(-1, 2)
-
-
 def _square(x0: float, y0: float, side: float) -> np.ndarray:
     return np.array([[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side]])
 
@@ -171,14 +160,14 @@ def folded(place: Placement = Placement(), off_mm: tuple[float, float] = (0.0, 0
     squares = _marker_squares(SHEET)
     shapes = [(None, sheet), *squares.items()]
     for point, square in shapes:
-        scene.add(place(_clip(square, edge, normal)), 0.0,
+        scene.add(place(clip(square, edge, normal)), 0.0,
                   PAPER if point is None else marker_rgb(point))
     if not flap:
         return scene
     arc = np.pi * loop_mm
     for point, square in shapes if loop_mm > 0 else []:
         # The loop's upper half, seen from above: paper from π/2 to π radii round the curl.
-        top = _clip(_clip(square, edge - normal * arc / 2, -normal), edge - normal * arc, normal)
+        top = clip(clip(square, edge - normal * arc / 2, -normal), edge - normal * arc, normal)
         if len(top) < 3:
             continue
         d = (edge - top) @ normal
@@ -189,7 +178,7 @@ def folded(place: Placement = Placement(), off_mm: tuple[float, float] = (0.0, 0
 
     def moved(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The reflected part, and its height: rising from the crease to C's lift."""
-        half = _clip(polygon, edge - normal * arc, -normal)
+        half = clip(polygon, edge - normal * arc, -normal)
         away = (mid - half) @ normal / ((mid - c) @ normal)
         return place(half - 2 * np.outer((half - mid) @ normal, normal)), away
 
