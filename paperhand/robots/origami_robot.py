@@ -8,7 +8,7 @@ force on the fingertip from the world. MuJoCo's sensor leaves out contacts with 
 sheet), so those are added to the reading. Like a real sensor it also feels the tip body's own
 weight and inertia: after the tare, the weight reappears as the fingertip turns (at most twice
 5 g × g, about 0.1 N; docs/origami.md). The exact contact sum stays available as
-:meth:`DualArmRobot.contact_force` for the world's own rules.
+:meth:`DualArmRobot.contact_force` for evaluation and tests.
 
 Cartesian fingertip targets become joint targets through damped Gauss-Newton IK of the
 finger's own joints; the arm's XYZ sliders follow the hand's active fingertips so that the
@@ -211,7 +211,7 @@ class DualArmRobot(HandArm):
         return self._forces[fingertip].copy()
 
     def contact_force(self, fingertip: str) -> np.ndarray:
-        """Ground truth for the world's rules: the exact sum of contact forces on the tip (N)."""
+        """Ground truth, for evaluation and tests: the exact contact force sum on the tip (N)."""
         self._site(fingertip)
         total, geom = np.zeros(3), self._tip_geom[fingertip]
         for i in range(self.data.ncon):
@@ -422,9 +422,6 @@ class DualArmRobot(HandArm):
             - np.array([scratch.qpos[self._qpos[j]] for j in dual_arm.slider_names(self._arm_of(f))])
             for f in dual_arm.FINGERTIPS
         }
-
-    def _wrist_position(self, arm: dual_arm.Arm) -> np.ndarray:
-        return np.array([self.data.qpos[self._qpos[j]] for j in dual_arm.slider_names(arm)])
 
     def _arm_of(self, fingertip: str) -> dual_arm.Arm:
         for arm in dual_arm.ARMS:
