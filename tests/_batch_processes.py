@@ -105,6 +105,7 @@ WALL_CLOCK = ("wall_time_s",)
 def without_wall_clock(row: dict) -> dict:
     """A row less what depends on the machine's speed (wall-clock times)."""
     kept = {k: v for k, v in row.items() if k not in WALL_CLOCK}
-    kept["metrics"] = {k: v for k, v in row.get("metrics", {}).items()
-                       if not k.startswith("wall_")}
+    for section in ("truth", "measured", "metrics"):
+        if isinstance(row.get(section), dict):
+            kept[section] = {k: v for k, v in row[section].items() if not k.startswith("wall_")}
     return kept

@@ -61,6 +61,13 @@ def _midline_edges(crease: CreaseModel) -> set[int]:
     return {int(e) for e in crease.interior if on[crease.edges[e]].all()}
 
 
+def _distance_from(edges: set[int], crease: CreaseModel, *, x: float | None = None,
+                   y: float | None = None) -> np.ndarray:
+    """Distance (m) of each edge's midpoint from the line x = ``x`` or y = ``y`` (rest)."""
+    middle = MESH.points[crease.edges[sorted(edges)]].mean(axis=1)
+    return np.abs(middle[:, 0] - x) if x is not None else np.abs(middle[:, 1] - y)
+
+
 @pytest.mark.parametrize("finger_z, mass_kg, from_fold_m, expect_crease", [
     (0.0066, PRESS_KG, 0.003, True),   # pressed at about 3 N on the bend's triangles: creases
     (0.0066, LIGHT_KG, 0.003, False),  # touched at about 0.3 N: light handling does not crease
@@ -76,7 +83,9 @@ def test_crease_needs_both_a_sharp_bend_and_a_press(finger_z, mass_kg, from_fold
         crease.after_step(data)
     creased = set(crease.creased_edges())
     if expect_crease:
-        assert creased and creased <= _midline_edges(crease)
+        assert creased & _midline_edges(crease), "the pressed part of the fold line creases"
+        assert _distance_from(creased, crease, y=FOLD_Y).max() <= SPACING_M / 2, (
+            "nothing creases beyond the band of edges that share the bend")
         first = crease.bend_start + min(creased) * crease.per_edge
         assert not model.flex_bending[first : first + crease.per_edge].any()
     else:

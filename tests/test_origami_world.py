@@ -29,6 +29,6 @@ def test_camera_finds_every_marker_within_a_millimetre_and_a_half():
             assert error_mm < 1.5, (point, error_mm)
         metrics = world.metrics()
         assert metrics["fold"] == "C->A" and abs(metrics["corner_error_mm"] - 212.1) < 0.5
-        assert metrics["crease_line_edges"] == 16 and metrics["creased_edges"] == 0
+        assert metrics["creased_edges"] == 0 and not metrics["crease_formed"]
     finally:
         world.close()

@@ -1,9 +1,15 @@
 """Creases that emerge from the physics: sharp bending under a pressing finger.
 
-Every ``period_steps`` physics steps, an interior edge of the sheet creases when its fold angle
-(0 flat, 180° folded flat) exceeds ``angle_deg`` while finger contacts on the triangles around
-it (those that share a vertex with it) press with at least ``force_n`` in total, both for
-``hold_s`` on end: a press, not the knock of a sheet springing open against a finger.
+Every ``period_steps`` physics steps, an interior edge of the sheet creases when the paper
+around it is folded sharp, while finger contacts on the triangles around it (those that share a
+vertex with it) press with at least ``force_n`` in total, both for ``hold_s`` on end: a press,
+not the knock of a sheet springing open against a finger.
+
+"Folded sharp" is measured on those same triangles, so that it does not depend on how the mesh
+meets the fold line: the largest angle between two of their normals (0 flat, 180° folded flat)
+exceeds ``angle_deg``, and the edge itself takes part in the bend (its own fold angle exceeds a
+third of that). Where a fold line runs along mesh edges the whole bend lies on them; where it
+crosses the mesh, a zigzag of edges shares it, none of them bent as far as the fold.
 
 A force on a triangle goes into its vertices, so those contacts press the edge's own vertices;
 the rule follows the mesh at any resolution, where a fixed distance to the edge would ask for
@@ -53,6 +59,7 @@ class CreaseModel:
         self.edges = model.flex_edge[start : start + count].copy()
         self.flaps = model.flex_edgeflap[start : start + count].copy()
         self.interior = np.flatnonzero((self.flaps >= 0).all(axis=1))
+        self.elements = _elements(model, flex_id)
         self.around = _elements_around_edges(model, flex_id, self.edges)
         self.vert_start = model.flex_vertadr[flex_id]
         self.per_edge = model.flex_bending.size // model.flex_edge.shape[0]
@@ -72,6 +79,13 @@ class CreaseModel:
         v = (d - a) - np.sum((d - a) * axis, axis=1, keepdims=True) * axis
         cos = np.sum(u * v, axis=1) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
         return 180.0 - np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+    def _normals(self, data: mujoco.MjData) -> np.ndarray:
+        """Unit normal of every element (triangle) of this flex."""
+        x = data.flexvert_xpos[self.vert_start :]
+        t = self.elements
+        n = np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
 
     def finger_presses(self, data: mujoco.MjData) -> np.ndarray:
         """Normal force of finger contacts on each element (triangle) of this flex (N)."""
@@ -95,9 +109,13 @@ class CreaseModel:
         presses = self.finger_presses(data)
         pressed: set[int] = set()
         if presses.sum() >= self.rule.force_n:
-            sharp = self.interior[self.fold_angles_deg(data) > self.rule.angle_deg]
-            pressed = {int(e) for e in sharp
-                       if presses[self.around[e]].sum() >= self.rule.force_n}
+            bent = self.interior[self.fold_angles_deg(data) > self.rule.angle_deg / 3]
+            pressed_bent = [int(e) for e in bent
+                            if presses[self.around[e]].sum() >= self.rule.force_n]
+            if pressed_bent:
+                normals = self._normals(data)
+                pressed = {e for e in pressed_bent
+                           if _largest_angle_deg(normals[self.around[e]]) > self.rule.angle_deg}
         now = float(data.time)
         since = self.state.pressed_since
         for edge in set(since) - pressed:
@@ -116,11 +134,23 @@ class CreaseModel:
         return sorted(self.state.creased_at)
 
 
-def _elements_around_edges(model: mujoco.MjModel, flex_id: int, edges: np.ndarray) -> np.ndarray:
-    """(edges, elements) booleans: which elements share a vertex with each edge."""
+def _largest_angle_deg(normals: np.ndarray) -> float:
+    """The largest angle between two of these unit normals (degrees)."""
+    cos = np.clip(normals @ normals.T, -1.0, 1.0)
+    return float(np.degrees(np.arccos(cos.min())))
+
+
+def _elements(model: mujoco.MjModel, flex_id: int) -> np.ndarray:
+    """(elements, vertices per element) vertex indices of this flex's elements."""
     start, count = model.flex_elemdataadr[flex_id], model.flex_elemnum[flex_id]
     per = int(model.flex_dim[flex_id]) + 1
-    elements = model.flex_elem[start : start + per * count].reshape(count, per)
+    return model.flex_elem[start : start + per * count].reshape(count, per)
+
+
+def _elements_around_edges(model: mujoco.MjModel, flex_id: int, edges: np.ndarray) -> np.ndarray:
+    """(edges, elements) booleans: which elements share a vertex with each edge."""
+    elements = _elements(model, flex_id)
+    count, per = elements.shape
     touches = np.zeros((model.flex_vertnum[flex_id], count), dtype=bool)
     for slot in range(per):
         touches[elements[:, slot], np.arange(count)] = True

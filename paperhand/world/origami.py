@@ -55,8 +55,8 @@ class OrigamiParams(Params):
         "layers of paper pass through each other)"
     )
     solver_tolerance: float = Field(
-        1e-5, gt=0, le=1e-3, description="Newton solver tolerance (against 1e-8 the sheet's "
-        "vertex paths stay within 0.02 mm, at 0.85-0.98 of the cost)"
+        1e-8, gt=0, le=1e-3, description="Newton solver tolerance (1e-5 costs 0.85-0.98 as "
+        "much, but a 6 N press then sinks one layer 0.12 mm into the other)"
     )
     impratio: float = Field(10.0, ge=1, le=100, description="friction-to-normal impedance "
                             "ratio (elliptic cones): higher lets less paper creep under a pin")
