@@ -33,6 +33,14 @@ def _moved_mm(world):
     return (rear - rest) * 1000.0
 
 
+def _run(behaviour, world, context):
+    """Tick ``behaviour`` against the world until it succeeds."""
+    behaviour.setup(context=context)
+    while behaviour.status != py_trees.common.Status.SUCCESS:
+        behaviour.tick_once()
+        world.robot.advance()
+
+
 def _moved_at_boundaries(world, context, strokes):
     """Card displacements at each stroke boundary of a ``strokes``-stroke feed."""
     feed = Feed("feed", FeedParams(strokes=strokes))
@@ -63,18 +71,10 @@ def test_a_table1_stroke_drags_the_top_card_along_its_flank():
 
 def test_return_pushes_the_second_card_back_and_leaves_the_top_one():
     world, context = _world((0.5, 0.2))
-    feed = Feed("feed", FeedParams(strokes=1))
-    feed.setup(context=context)
-    while feed.status != py_trees.common.Status.SUCCESS:
-        feed.tick_once()
-        world.robot.advance()
+    _run(Feed("feed", FeedParams(strokes=1)), world, context)
     before = _moved_mm(world)
     assert before[0] > 10.0 and before[1] > 10.0, before[:3]
-    back = Return("return", ReturnParams(strokes=3))
-    back.setup(context=context)
-    while back.status != py_trees.common.Status.SUCCESS:
-        back.tick_once()
-        world.robot.advance()
+    _run(Return("return", ReturnParams(strokes=3)), world, context)
     after = _moved_mm(world)
     assert before[1] - after[1] > 3.0, (before[:3], after[:3])
     assert after[0] > before[0] - 2.0, (before[:3], after[:3])
