@@ -64,7 +64,10 @@ class OrigamiParams(Params):
         1.0, ge=0, le=3, description="fingertips meet the table this far below its surface, so "
         "a finger pressing paper presses it onto the table instead of reaching past it"
     )
-    crease_angle_deg: float = Field(90.0, gt=0, lt=180, description="crease rule: fold angle")
+    crease_angle_deg: float = Field(
+        90.0, gt=0, lt=180, description="crease rule: largest angle between the normals of the "
+        "triangles around an edge (the edge itself bent over a third of it)"
+    )
     crease_force_n: float = Field(
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
