@@ -277,7 +277,7 @@ def test_tree_shows_parameters_and_bounds_and_folds_macro_calls():
     text = invoke("tree", "valley-fold").output
     assert "valley_fold[C→A] / apply_fold  (bring=C, onto=A, press_force_n=3)" in text
     folded = invoke("tree", "valley-fold", "--collapse").output
-    assert "valley_fold[C→A]  [7 nodes folded]" in folded and "apply_fold" not in folded
+    assert "valley_fold[C→A]  [5 nodes folded]" in folded and "apply_fold" not in folded
     shallow = invoke("tree", "sheet-separation", "--depth", "2").output.splitlines()
     assert shallow[2].strip().startswith("{⟳} separate sheets  (at most 100)  [")
     assert len(shallow) == 5

@@ -4,10 +4,13 @@
 Seen (its marker showing at least :data:`~paperhand.perception.corners.PARTIAL` of its area),
 the target is where its marker's centroid is. Hidden, it is where the fold that best explains
 the current frame puts it (:mod:`paperhand.perception.fold_model`), and that needs two markers
-of the target's fixed layer to show and the fold to explain what shows; otherwise it cannot be
-told. Each fit starts from the last one of the same fold, kept in ``memory["fold_fit"]``
-(``(moving, target)`` -> :class:`~paperhand.perception.fold_model.Fold`), the first from the
-markers' last whole sightings.
+of the target's fixed layer to show and the fold to explain what shows. Where no flat fold
+explains the frame (the layers still curl up in the unpressed loop while the corner is held
+over its target), it is where it was last seen whole if what still shows of its marker says
+so (:mod:`paperhand.perception.last_sighting`); otherwise it cannot be told. Each fit starts
+from the last one of the same fold, kept in ``memory["fold_fit"]`` (``(moving, target)`` ->
+:class:`~paperhand.perception.fold_model.Fold`), the first from the markers' last whole
+sightings.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from paperhand.perception.fold_model import (
     pose_from,
     problem,
 )
+from paperhand.perception.last_sighting import still_there
 
 FIT_PX = 2.0
 """The fold must explain every marker colour to within this many pixels (count over a side,
@@ -59,6 +63,60 @@ class CannotTell:
 def locate(context: RunContext, moving: str, target: str) -> Located | CannotTell:
     """Where ``target`` is in the last frame of the run's tracker, for the valley fold that
     brings ``moving`` onto it."""
+    by_fold = _by_fold(context, moving, target)
+    if isinstance(by_fold, Located) or target not in tracker(context).whole:
+        return by_fold
+    kept = _by_last_sighting(context, moving, target)
+    if isinstance(kept, Located):
+        return kept
+    return CannotTell(f"{by_fold.reason}; nor is it where it was last seen whole: {kept.reason}")
+
+
+def _by_last_sighting(context: RunContext, moving: str, target: str) -> Located | CannotTell:
+    corners = tracker(context)
+    whole, frame = corners.whole[target], corners.frame
+    assert frame is not None  # locate saw it
+    markers = context.sheet.markers
+    check = still_there(frame, whole.frame, markers[target],
+                        {markers[moving]} if moving in markers else set())
+    if check.problem is not None:
+        return CannotTell(check.problem)
+    return Located(whole.estimate.position, hidden=True, by=("last sighting",),
+                   moving_shown=corners.shown.get(moving, 0.0))
+
+
+UNDER_CORNER = 0.85
+"""The moving marker covers at least this fraction of the target's old footprint: it lies over
+it to within about 2 mm (both markers are 20 mm squares)."""
+
+
+@dataclass(frozen=True)
+class SteerBy:
+    """Where control may steer a corner whose target cannot be told: the target's last whole
+    sighting; ``over`` when the corner's marker already covers it."""
+
+    position: np.ndarray
+    over: bool
+
+
+def steer_by(context: RunContext, moving: str, target: str) -> SteerBy | None:
+    """For control, not for a verdict: where the target was last seen whole, when nothing the
+    camera sees contradicts it being there (what shows of its old footprint shows its colour,
+    the rest is covered by the flap, a finger or the corner's marker). Too little of it may
+    show to judge by, since it may have moved where nothing shows; the task's check judges
+    afterwards."""
+    corners = tracker(context)
+    markers = context.sheet.markers
+    if corners.frame is None or target not in corners.whole or moving not in markers:
+        return None
+    check = still_there(corners.frame, corners.whole[target].frame, markers[target],
+                        {markers[moving]})
+    if not check.consistent:
+        return None
+    return SteerBy(corners.whole[target].estimate.position, check.under_corner >= UNDER_CORNER)
+
+
+def _by_fold(context: RunContext, moving: str, target: str) -> Located | CannotTell:
     corners = tracker(context)
     last = corners.estimates.get(target)
     frame = corners.frame

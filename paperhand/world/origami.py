@@ -58,6 +58,9 @@ class OrigamiParams(Params):
         1e-8, gt=0, le=1e-3, description="Newton solver tolerance (1e-5 costs 0.85-0.98 as "
         "much, but a 6 N press then sinks one layer 0.12 mm into the other)"
     )
+    solver_iterations: int = Field(
+        100, ge=1, le=100, description="most Newton iterations a step may take"
+    )
     impratio: float = Field(10.0, ge=1, le=100, description="friction-to-normal impedance "
                             "ratio (elliptic cones): higher lets less paper creep under a pin")
     finger_stop_mm: float = Field(
@@ -225,7 +228,8 @@ def _scene_xml(
     corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
     return f"""<mujoco model="origami-table">
   <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton" cone="elliptic"
-    impratio="{params.impratio}" tolerance="{params.solver_tolerance}">
+    impratio="{params.impratio}" tolerance="{params.solver_tolerance}"
+    iterations="{params.solver_iterations}">
     <flag refsafe="disable"/></option>
   <visual><global offwidth="{max(w, 640)}" offheight="{max(h, 480)}"/>
     <quality shadowsize="0" offsamples="0"/></visual>

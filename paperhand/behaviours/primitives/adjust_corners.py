@@ -8,7 +8,7 @@ import numpy as np
 from py_trees.common import Status
 from pydantic import Field
 
-from paperhand.behaviours.origami_target import CannotTell, locate
+from paperhand.behaviours.origami_target import Located, locate, steer_by
 from paperhand.behaviours.origami_vision import tracker
 from paperhand.behaviours.primitives._fold import (
     DUAL_ARM,
@@ -55,8 +55,11 @@ class AdjustCorners(ScriptedPrimitive):
     (:func:`~paperhand.behaviours.origami_target.locate`: seen, or hidden under the flap and
     placed by the fold that explains the frame) in the table plane, and moves the pinch by a
     fraction of the error, lowering it step by step: an overshoot past a hidden target is
-    corrected as an undershoot is. Once they agree, the final alignment (:meth:`_cover`)
-    covers what still shows of the target. Where the target cannot be told, it fails.
+    corrected as an undershoot is. Where the target cannot be told but nothing contradicts its
+    last whole sighting (:func:`~paperhand.behaviours.origami_target.steer_by`), the pinch
+    steers by that, and only lowers once the corner's marker covers it. Once they agree, the
+    final alignment (:meth:`_cover`) covers what still shows of the target. Where the target
+    cannot be told otherwise, it fails.
     """
 
     max_duration_s = 30.0
@@ -72,18 +75,26 @@ class AdjustCorners(ScriptedPrimitive):
             seen = self.look()
             height = target[2] - geometry.table_z
             where = locate(self.context, p.bring, p.onto)
-            if isinstance(where, CannotTell):
-                yield self.fail(f"cannot tell where {p.onto} is: {where.reason}")
-                return
-            if where.moving_xy is not None and where.moving_shown >= PARTIAL:
+            if isinstance(where, Located):
+                aim, over = where.position, False
+            else:
+                steer = steer_by(self.context, p.bring, p.onto)
+                if steer is None:
+                    yield self.fail(f"cannot tell where {p.onto} is: {where.reason}")
+                    return
+                aim, over = steer.position, steer.over
+            if over:
+                error = np.zeros(2)  # the corner lies over where the target was: only lower it
+            elif (isinstance(where, Located) and where.moving_xy is not None
+                  and where.moving_shown >= PARTIAL):
                 error = where.position[:2] - where.moving_xy
             elif p.bring in seen and not seen[p.bring].stale:
-                error = where.position[:2] - seen[p.bring].position[:2]
+                error = aim[:2] - seen[p.bring].position[:2]
             else:
                 # The marker is covered by the fingers: the pinch itself says where the corner
                 # is (it was caught under the fingertip's centre), the target is the marker's
                 # corner.
-                corner = geometry.onto_corner_at(where.position)
+                corner = geometry.onto_corner_at(aim)
                 tip = self.robot.fingertip_pose(PINCH).position
                 error = corner[:2] - tip[:2]
             error_mm = float(np.linalg.norm(error) * 1000)
@@ -112,7 +123,8 @@ class AdjustCorners(ScriptedPrimitive):
         """Move the corner over what still shows of the target's marker until (almost)
         nothing shows. The corner is within ``within_mm`` of the target by now; the sliver,
         measured beside the flap around where the target is, is the most direct evidence of
-        what is left, and the way to it is the way to move."""
+        what is left, and the way to it is the way to move. Where the corner's marker covers
+        where the target was last seen whole, the sliver is looked for around that."""
         p = self.params
         colour = self.context.sheet.markers[p.onto]
         side = MARKER_SIDE_MM / 1000.0
@@ -120,11 +132,16 @@ class AdjustCorners(ScriptedPrimitive):
         for look_number in range(p.cover_looks):
             self.look()
             where = locate(self.context, p.bring, p.onto)
-            frame = tracker(self.context).frame
-            if isinstance(where, CannotTell):
+            corners = tracker(self.context)
+            steer = None if isinstance(where, Located) else steer_by(self.context, p.bring, p.onto)
+            if isinstance(where, Located):
+                position = where.position
+            elif steer is not None:
+                position = steer.position
+            else:
                 return f"; cannot tell where {p.onto} is ({where.reason}), no final alignment"
-            assert frame is not None  # the look above
-            offset = cover_offset(frame, colour, where.position, side)
+            assert corners.frame is not None  # the look above
+            offset = cover_offset(corners.frame, colour, position, side)
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
             if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
                 return f"; {p.onto}'s marker covered after {look_number} more"

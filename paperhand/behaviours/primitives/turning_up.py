@@ -32,6 +32,11 @@ class TurningUpParams(FoldParams):
     )
     holder_lift_mm: float = Field(4.0, ge=0, le=20, description="their rise before sliding out")
     end_height_mm: float = Field(6.0, gt=0, le=60, description="corner height at the end")
+    short_mm: float = Field(
+        6.0, ge=0, le=40, description="the corner lands this much short of its target, toward "
+        "the crease, so that the target's marker still shows beside it for adjust_corners (the "
+        "pinching hand hides the far side of it)"
+    )
 
 
 @primitive("turning_up", TurningUpParams, robots=DUAL_ARM, label=fold_label)
@@ -56,9 +61,10 @@ class TurningUp(ScriptedPrimitive):
         # Polar about the crease line on the table: the corner never gets farther from it than
         # the paper reaches (a taut flap drags the fixed part), and dips by `slack_mm` on the
         # way so that the flap bends in a loop at the crease instead.
-        rho0, rho1 = np.hypot(radius, height0), np.hypot(radius, p.end_height_mm / 1000.0)
+        landing = radius - p.short_mm / 1000.0
+        rho0, rho1 = np.hypot(radius, height0), np.hypot(landing, p.end_height_mm / 1000.0)
         phi0 = np.arctan2(height0, radius)
-        phi1 = np.pi - np.arctan2(p.end_height_mm / 1000.0, radius)
+        phi1 = np.pi - np.arctan2(p.end_height_mm / 1000.0, landing)
         duration = 180.0 / p.speed_deg_s
         t0 = next_look = self.now
         while True:

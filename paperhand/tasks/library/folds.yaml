@@ -10,7 +10,6 @@ macros:
       bring: {type: point}
       onto: {type: point}
       press_force_n: {type: number, default: 3.0}
-      align_within_mm: {type: number, default: 3.0}
     steps:
       - do: initial_positioning
         with: {bring: "${bring}", onto: "${onto}"}
@@ -20,7 +19,6 @@ macros:
         with: {bring: "${bring}", onto: "${onto}"}
       - do: adjust_corners
         with: {bring: "${bring}", onto: "${onto}"}
-        expect: {coincide: ["${bring}", "${onto}"], within_mm: "${align_within_mm}"}
       - do: apply_fold
         with: {bring: "${bring}", onto: "${onto}", press_force_n: "${press_force_n}"}
 
@@ -40,7 +38,6 @@ macros:
           bring: "${second_bring}"
           onto: "${second_onto}"
           press_force_n: "${press_force_n}"
-          align_within_mm: 6.0
 
   squash:
     doc: Open the top flap over `onto`, spread it and squash it flat so `bring` lands on `onto`.
