@@ -3,7 +3,7 @@ span it covers, and the drift of the part that should stay put."""
 
 import numpy as np
 
-from paperhand.world.fold_truth import FoldLine, crease_report, fixed_part_drift_mm
+from paperhand.world.fold_truth import FoldLine, LayerOrder, crease_report, fixed_part_drift_mm
 from paperhand.world.sheet_mesh import lattice
 
 SIZE = (0.15, 0.15)
@@ -58,3 +58,28 @@ def test_an_ideal_fold_moves_the_fixed_part_by_nothing():
     assert fixed_part_drift_mm(line, mesh.points, start, folded, SPACING) < 1e-9
     slid = folded + np.array([0.004, 0.0, 0.0])
     assert abs(fixed_part_drift_mm(line, mesh.points, start, slid, SPACING) - 4.0) < 1e-6
+
+
+def _folded_onto_a(mesh, lift_m):
+    """The sheet folded flat along B-D, C's half reflected over A's, ``lift_m`` above it."""
+    line = FoldLine.between(np.array([0.15, 0.15]), np.array([0.0, 0.0]), SIZE)
+    x = mesh.points.copy()
+    moving = line.side(x) > 0
+    x[moving, :2] -= 2 * np.outer(line.side(x)[moving], line.normal)
+    x[moving, 2] += lift_m
+    return line, x
+
+
+def test_layer_order_counts_the_checks_where_the_flap_lies_under_the_fixed_part():
+    mesh = lattice(SIZE, SPACING)
+    line, above = _folded_onto_a(mesh, 0.0004)
+    _, below = _folded_onto_a(mesh, -0.0003)
+    order = LayerOrder(line, mesh.points, SPACING)
+    order.check(mesh.points)  # flat: nothing overlaps
+    order.check(above)
+    assert order.report()["layer_crossed_checks"] == 0
+    assert abs(order.report()["layer_gap_min_mm"] - 0.4) < 1e-6
+    order.check(below)
+    report = order.report()
+    assert report["layer_checks"] == 3 and report["layer_crossed_checks"] == 1
+    assert abs(report["layer_gap_min_mm"] + 0.3) < 1e-6

@@ -74,3 +74,37 @@ def fixed_part_drift_mm(line: FoldLine, rest: np.ndarray, start: np.ndarray,
     mesh spacing on the fixed side of the crease. An ideal fold that slides nothing gives 0."""
     fixed = line.side(rest) < -spacing_m
     return float(np.linalg.norm(now[fixed, :2] - start[fixed, :2], axis=1).mean() * 1000)
+
+
+class LayerOrder:
+    """Watches, step after step, that the moving part stays above the fixed part wherever it
+    lies over it: the vertices more than one mesh spacing on either side of the crease, paired
+    where they overlap within ``overlap_m`` in the table plane. A pair whose moving vertex is
+    below its fixed one has crossed (paper passed through paper)."""
+
+    def __init__(self, line: FoldLine, rest: np.ndarray, spacing_m: float,
+                 overlap_m: float = 0.0025) -> None:
+        side = line.side(rest)
+        self.moving = np.flatnonzero(side > spacing_m)
+        self.fixed = np.flatnonzero(side < -spacing_m)
+        self.overlap_m = overlap_m
+        self.checks = 0
+        self.crossed_checks = 0
+        self.least_gap_m = float("inf")
+
+    def check(self, vertices: np.ndarray) -> None:
+        self.checks += 1
+        up, down = vertices[self.moving], vertices[self.fixed]
+        apart = np.linalg.norm(up[:, None, :2] - down[None, :, :2], axis=2)
+        i, j = np.nonzero(apart < self.overlap_m)
+        if i.size == 0:
+            return
+        gap = float((up[i, 2] - down[j, 2]).min())
+        self.least_gap_m = min(self.least_gap_m, gap)
+        if gap < 0:
+            self.crossed_checks += 1
+
+    def report(self) -> dict[str, float | int]:
+        least = self.least_gap_m if np.isfinite(self.least_gap_m) else float("nan")
+        return {"layer_checks": self.checks, "layer_crossed_checks": self.crossed_checks,
+                "layer_gap_min_mm": least * 1000}

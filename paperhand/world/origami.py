@@ -20,7 +20,7 @@ from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldParamError, WorldSpec, check_points, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
-from paperhand.world.fold_truth import FoldLine, crease_report, fixed_part_drift_mm
+from paperhand.world.fold_truth import FoldLine, LayerOrder, crease_report, fixed_part_drift_mm
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
     PaperMaterial,
@@ -32,6 +32,8 @@ from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
 from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 TABLE_HALF_M = 0.35
+LAYER_CHECK_STEPS = 10
+"""Ground truth checks the layers' order every this many physics steps (10 ms)."""
 CAMERA = "overhead"
 
 
@@ -139,6 +141,9 @@ class OrigamiWorld(SimWorld):
         for _ in range(200):
             mujoco.mj_step(self.model, self.data)
         self.start_positions = self._vertices().copy()
+        self.layers = LayerOrder(self._fold_line(), self.rest_points,
+                                 params.mesh_spacing_mm / 1000.0)
+        self._steps = 0
 
     @property
     def robot(self) -> HandArm:
@@ -155,6 +160,9 @@ class OrigamiWorld(SimWorld):
         self.crease.after_step(data)
         self.pinch.after_step(data)
         x = self._vertices()
+        self._steps += 1
+        if self._steps % LAYER_CHECK_STEPS == 0:
+            self.layers.check(x)
         if x[:, 2].min() < -0.005 or np.abs(x[:, :2]).max() > TABLE_HALF_M:
             raise RobotFault("the sheet left the table", float(data.time))
         for f in dual_arm.FINGERTIPS:
@@ -168,11 +176,15 @@ class OrigamiWorld(SimWorld):
         vertices, weights = self.point_weights[name]
         return weights @ self._vertices()[vertices]
 
+    def _fold_line(self) -> FoldLine:
+        bring, onto = self.params.fold
+        size = (self.sheet.size_mm[0] / 1000.0, self.sheet.size_mm[1] / 1000.0)
+        return FoldLine.between(self.sheet.point(bring), self.sheet.point(onto), size)
+
     def metrics(self) -> dict[str, Any]:
         bring, onto = self.params.fold
         p, q = self.point_position(bring), self.point_position(onto)
-        size = (self.sheet.size_mm[0] / 1000.0, self.sheet.size_mm[1] / 1000.0)
-        line = FoldLine.between(self.sheet.point(bring), self.sheet.point(onto), size)
+        line = self._fold_line()
         spacing = self.params.mesh_spacing_mm / 1000.0
         return {
             "fold": f"{bring}->{onto}",
@@ -182,6 +194,7 @@ class OrigamiWorld(SimWorld):
                             self.crease.creased_edges(), spacing),
             "sheet_drift_mm": fixed_part_drift_mm(line, self.rest_points, self.start_positions,
                                                   self._vertices(), spacing),
+            **self.layers.report(),
             "sheet_yaw_deg": float(np.degrees(self.yaw)),
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
