@@ -74,8 +74,8 @@ def test_a_sliver_too_small_to_judge_by_is_enough_to_steer_by():
     context = _locate(scene)
     assert isinstance(locate(context, "C", "A"), CannotTell)
     steer = steer_by(context, "C", "A")
-    assert steer is not None and not steer.over
-    assert np.allclose(steer.position[:2] * 1000, Placement().point_mm("A"), atol=1.0)
+    assert steer is not None
+    assert np.allclose(steer[:2] * 1000, Placement().point_mm("A"), atol=1.0)
 
 
 def test_nothing_to_steer_by_where_the_target_slid():
@@ -83,9 +83,8 @@ def test_nothing_to_steer_by_where_the_target_slid():
     assert steer_by(context, "C", "A") is None
 
 
-def test_the_corner_over_the_target_stops_control_but_judges_nothing():
+def test_the_corner_over_where_the_target_was_is_steered_by_but_judges_nothing():
     # 20 mm up on the loop, C's marker lying 4 mm short of A looks to lie right over it
     context = _locate(_held(off_mm=(4.0, 4.0), flap_up_mm=0.0, loop_mm=10.0))
-    steer = steer_by(context, "C", "A")
-    assert steer is not None and steer.over
+    assert steer_by(context, "C", "A") is not None
     assert isinstance(locate(context, "C", "A"), CannotTell)

@@ -85,21 +85,7 @@ def _by_last_sighting(context: RunContext, moving: str, target: str) -> Located 
                    moving_shown=corners.shown.get(moving, 0.0))
 
 
-UNDER_CORNER = 0.85
-"""The moving marker covers at least this fraction of the target's old footprint: it lies over
-it to within about 2 mm (both markers are 20 mm squares)."""
-
-
-@dataclass(frozen=True)
-class SteerBy:
-    """Where control may steer a corner whose target cannot be told: the target's last whole
-    sighting; ``over`` when the corner's marker already covers it."""
-
-    position: np.ndarray
-    over: bool
-
-
-def steer_by(context: RunContext, moving: str, target: str) -> SteerBy | None:
+def steer_by(context: RunContext, moving: str, target: str) -> np.ndarray | None:
     """For control, not for a verdict: where the target was last seen whole, when nothing the
     camera sees contradicts it being there (what shows of its old footprint shows its colour,
     the rest is covered by the flap, a finger or the corner's marker). Too little of it may
@@ -113,7 +99,7 @@ def steer_by(context: RunContext, moving: str, target: str) -> SteerBy | None:
                         {markers[moving]})
     if not check.consistent:
         return None
-    return SteerBy(corners.whole[target].estimate.position, check.under_corner >= UNDER_CORNER)
+    return corners.whole[target].estimate.position
 
 
 def _by_fold(context: RunContext, moving: str, target: str) -> Located | CannotTell:

@@ -55,11 +55,13 @@ class AdjustCorners(ScriptedPrimitive):
     (:func:`~paperhand.behaviours.origami_target.locate`: seen, or hidden under the flap and
     placed by the fold that explains the frame) in the table plane, and moves the pinch by a
     fraction of the error, lowering it step by step: an overshoot past a hidden target is
-    corrected as an undershoot is. Where the target cannot be told but nothing contradicts its
-    last whole sighting (:func:`~paperhand.behaviours.origami_target.steer_by`), the pinch
-    steers by that, and only lowers once the corner's marker covers it. Once they agree, the
-    final alignment (:meth:`_cover`) covers what still shows of the target. Where the target
-    cannot be told otherwise, it fails.
+    corrected as an undershoot is. Where the target cannot be told (the flap curls over the
+    unpressed loop) but nothing contradicts its last whole sighting
+    (:func:`~paperhand.behaviours.origami_target.steer_by`), the pinching fingertip, which holds
+    the corner, steers onto that; the corner's marker, tilted on the curled flap, is not where
+    the corner is. Once they agree, with the flap explained, the final alignment
+    (:meth:`_cover`) covers what still shows of the target. Where the target cannot be told
+    otherwise, it fails.
     """
 
     max_duration_s = 30.0
@@ -75,25 +77,25 @@ class AdjustCorners(ScriptedPrimitive):
             seen = self.look()
             height = target[2] - geometry.table_z
             where = locate(self.context, p.bring, p.onto)
+            steering = not isinstance(where, Located)
             if isinstance(where, Located):
-                aim, over = where.position, False
+                aim = where.position
             else:
-                steer = steer_by(self.context, p.bring, p.onto)
-                if steer is None:
+                kept = steer_by(self.context, p.bring, p.onto)
+                if kept is None:
                     yield self.fail(f"cannot tell where {p.onto} is: {where.reason}")
                     return
-                aim, over = steer.position, steer.over
-            if over:
-                error = np.zeros(2)  # the corner lies over where the target was: only lower it
-            elif (isinstance(where, Located) and where.moving_xy is not None
-                  and where.moving_shown >= PARTIAL):
+                aim = kept
+            if (isinstance(where, Located) and where.moving_xy is not None
+                    and where.moving_shown >= PARTIAL):
                 error = where.position[:2] - where.moving_xy
-            elif p.bring in seen and not seen[p.bring].stale:
+            elif not steering and p.bring in seen and not seen[p.bring].stale:
                 error = aim[:2] - seen[p.bring].position[:2]
             else:
-                # The marker is covered by the fingers: the pinch itself says where the corner
-                # is (it was caught under the fingertip's centre), the target is the marker's
-                # corner.
+                # The marker is covered by the fingers, or lies on a flap that curls (no flat
+                # fold explains the frame), where its centroid is not where the corner is: the
+                # pinch itself says where the corner is (drawn onto the fingertip from below),
+                # the target is the marker's corner.
                 corner = geometry.onto_corner_at(aim)
                 tip = self.robot.fingertip_pose(PINCH).position
                 error = corner[:2] - tip[:2]
@@ -101,7 +103,7 @@ class AdjustCorners(ScriptedPrimitive):
             self.context.signal(f"adjust_{p.bring}{p.onto}_mm", error_mm)
             low = target[2] - geometry.table_z <= p.lower_to_mm / 1000.0 + 1e-4
             if error_mm <= p.within_mm and low:
-                cover = yield from self._cover(target)
+                cover = "" if steering else (yield from self._cover(target))
                 # The pinch ends where the corner is now: friction holds the fingertip a few
                 # mm short of the target the looks built up, and a later command to that arm
                 # would let it snap there, carrying the corner past its target.
@@ -123,8 +125,7 @@ class AdjustCorners(ScriptedPrimitive):
         """Move the corner over what still shows of the target's marker until (almost)
         nothing shows. The corner is within ``within_mm`` of the target by now; the sliver,
         measured beside the flap around where the target is, is the most direct evidence of
-        what is left, and the way to it is the way to move. Where the corner's marker covers
-        where the target was last seen whole, the sliver is looked for around that."""
+        what is left, and the way to it is the way to move."""
         p = self.params
         colour = self.context.sheet.markers[p.onto]
         side = MARKER_SIDE_MM / 1000.0
@@ -133,13 +134,9 @@ class AdjustCorners(ScriptedPrimitive):
             self.look()
             where = locate(self.context, p.bring, p.onto)
             corners = tracker(self.context)
-            steer = None if isinstance(where, Located) else steer_by(self.context, p.bring, p.onto)
-            if isinstance(where, Located):
-                position = where.position
-            elif steer is not None:
-                position = steer.position
-            else:
+            if not isinstance(where, Located):
                 return f"; cannot tell where {p.onto} is ({where.reason}), no final alignment"
+            position = where.position
             assert corners.frame is not None  # the look above
             offset = cover_offset(corners.frame, colour, position, side)
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
