@@ -194,3 +194,11 @@ def test_an_unpressed_fold_with_c_on_a_passes(loop_mm):
 def test_an_unpressed_fold_with_c_fifteen_mm_past_a_fails(loop_mm):
     holds, message, _ = _judge([flat(), folded(off_mm=PAST_A, loop_mm=loop_mm)], within_mm=5)
     assert not holds, message
+
+
+def test_a_sheet_that_slid_farther_than_a_fit_reaches_is_fitted_from_where_its_markers_show():
+    slid = Placement(origin_mm=(-35.0, -75.0), angle_deg=3.0)  # 40 mm since A was last seen
+    holds, message, _ = _judge([flat(), folded(slid)])
+    assert holds and _distance(message) < 1.0, message
+    holds, message, _ = _judge([flat(), folded(slid, off_mm=(6.0, 0.0))], within_mm=3)
+    assert not holds and abs(_distance(message) - 6.0) < 1.5, message

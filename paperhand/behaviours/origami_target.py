@@ -10,7 +10,8 @@ over its target), it is where it was last seen whole if what still shows of its 
 so (:mod:`paperhand.perception.last_sighting`); otherwise it cannot be told. Each fit starts
 from the last one of the same fold, kept in ``memory["fold_fit"]`` (``(moving, target)`` ->
 :class:`~paperhand.perception.fold_model.Fold`), the first from the markers' last whole
-sightings.
+sightings; where neither explains the frame, a fit from where the fixed layer's markers show
+now (a sheet that slid farther than a fit reaches from where it was).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.origami_vision import tracker
-from paperhand.perception.corners import MIN_PIXELS, PARTIAL
+from paperhand.perception.corners import MIN_PIXELS, PARTIAL, find_markers
 from paperhand.perception.fold_model import (
     LAYER_M,
     Evidence,
@@ -121,10 +122,17 @@ def _by_fold(context: RunContext, moving: str, target: str) -> Located | CannotT
     fits = context.memory.setdefault("fold_fit", {})
     first = Fold(pose_from(sheet, known), np.zeros(2))
     starts = [fits[(moving, target)], first] if (moving, target) in fits else [first]
+    sightings = find_markers(frame, {markers[p] for p in fixed})
+    now = {p: sightings[markers[p]].position for p in fixed
+           if markers[p] in sightings and sightings[markers[p]].position is not None}
+    if len(now) >= 2:  # where the fixed layer's markers show now: a sheet that slid far
+        starts.append(Fold(pose_from(sheet, now), np.zeros(2)))
     task = problem(sheet, moving, target, frame, table_z, flap_z)
     fold, seen = fit_fold(task, starts[0])
-    if seen.worst()[1] > FIT_PX and len(starts) > 1:
-        retry, again = fit_fold(task, starts[1])
+    for start in starts[1:]:
+        if seen.worst()[1] <= FIT_PX:
+            break
+        retry, again = fit_fold(task, start)
         if again.worst()[1] < seen.worst()[1]:
             fold, seen = retry, again
     colour = markers[moving]
