@@ -78,16 +78,20 @@ def fixed_part_drift_mm(line: FoldLine, rest: np.ndarray, start: np.ndarray,
 
 class LayerOrder:
     """Watches, step after step, that the moving part stays above the fixed part wherever it
-    lies over it: the vertices more than one mesh spacing on either side of the crease, paired
-    where they overlap within ``overlap_m`` in the table plane. A pair whose moving vertex is
-    below its fixed one has crossed (paper passed through paper)."""
+    lies on it: interior vertices more than one mesh spacing on either side of the crease,
+    paired where they overlap within ``overlap_m`` in the table plane while both lie within
+    ``low_m`` of the table. A pair whose moving vertex is below its fixed one there has crossed
+    (paper passed through paper). Higher up, or at the sheet's edge, a layer may legitimately
+    wrap round another (a corner hanging past the sheet's edge onto the table)."""
 
-    def __init__(self, line: FoldLine, rest: np.ndarray, spacing_m: float,
-                 overlap_m: float = 0.0025) -> None:
+    def __init__(self, line: FoldLine, rest: np.ndarray, interior: np.ndarray, spacing_m: float,
+                 overlap_m: float = 0.0025, low_m: float = 0.002) -> None:
         side = line.side(rest)
-        self.moving = np.flatnonzero(side > spacing_m)
-        self.fixed = np.flatnonzero(side < -spacing_m)
-        self.overlap_m = overlap_m
+        inside = np.zeros(len(rest), dtype=bool)
+        inside[interior] = True
+        self.moving = np.flatnonzero((side > spacing_m) & inside)
+        self.fixed = np.flatnonzero((side < -spacing_m) & inside)
+        self.overlap_m, self.low_m = overlap_m, low_m
         self.checks = 0
         self.crossed_checks = 0
         self.least_gap_m = float("inf")
@@ -95,6 +99,7 @@ class LayerOrder:
     def check(self, vertices: np.ndarray) -> None:
         self.checks += 1
         up, down = vertices[self.moving], vertices[self.fixed]
+        up, down = up[up[:, 2] < self.low_m], down[down[:, 2] < self.low_m]
         apart = np.linalg.norm(up[:, None, :2] - down[None, :, :2], axis=2)
         i, j = np.nonzero(apart < self.overlap_m)
         if i.size == 0:

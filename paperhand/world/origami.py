@@ -141,7 +141,9 @@ class OrigamiWorld(SimWorld):
         for _ in range(200):
             mujoco.mj_step(self.model, self.data)
         self.start_positions = self._vertices().copy()
-        self.layers = LayerOrder(self._fold_line(), self.rest_points,
+        xy, edge = self.rest_points[:, :2], 1e-6
+        interior = np.flatnonzero(((xy > edge) & (xy < size - edge)).all(axis=1))
+        self.layers = LayerOrder(self._fold_line(), self.rest_points, interior,
                                  params.mesh_spacing_mm / 1000.0)
         self._steps = 0
 
