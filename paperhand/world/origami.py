@@ -199,6 +199,7 @@ class OrigamiWorld(SimWorld):
             **self.layers.report(),
             "sheet_yaw_deg": float(np.degrees(self.yaw)),
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
+            "crease_times_s": sorted(round(t, 3) for t in self.crease.state.creased_at.values()),
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
         }
 
