@@ -34,7 +34,7 @@ from paperhand.perception.fold_model import (
     pose_from,
     problem,
 )
-from paperhand.perception.last_sighting import still_there
+from paperhand.perception.last_sighting import SightingCheck, still_there
 
 FIT_PX = 2.0
 """The fold must explain every marker colour to within this many pixels (count over a side,
@@ -74,15 +74,11 @@ def locate(context: RunContext, moving: str, target: str) -> Located | CannotTel
 
 
 def _by_last_sighting(context: RunContext, moving: str, target: str) -> Located | CannotTell:
-    corners = tracker(context)
-    whole, frame = corners.whole[target], corners.frame
-    assert frame is not None  # locate saw it
-    markers = context.sheet.markers
-    check = still_there(frame, whole.frame, markers[target],
-                        {markers[moving]} if moving in markers else set())
+    check = _last_sighting_check(context, moving, target)
     if check.problem is not None:
         return CannotTell(check.problem)
-    return Located(whole.estimate.position, hidden=True, by=("last sighting",),
+    corners = tracker(context)
+    return Located(corners.whole[target].estimate.position, hidden=True, by=("last sighting",),
                    moving_shown=corners.shown.get(moving, 0.0))
 
 
@@ -93,14 +89,20 @@ def steer_by(context: RunContext, moving: str, target: str) -> np.ndarray | None
     show to judge by, since it may have moved where nothing shows; the task's check judges
     afterwards."""
     corners = tracker(context)
-    markers = context.sheet.markers
-    if corners.frame is None or target not in corners.whole or moving not in markers:
+    if corners.frame is None or target not in corners.whole or moving not in context.sheet.markers:
         return None
-    check = still_there(corners.frame, corners.whole[target].frame, markers[target],
-                        {markers[moving]})
-    if not check.consistent:
+    if not _last_sighting_check(context, moving, target).consistent:
         return None
     return corners.whole[target].estimate.position
+
+
+def _last_sighting_check(context: RunContext, moving: str, target: str) -> SightingCheck:
+    """The last frame against the target's last whole sighting (both must exist)."""
+    corners = tracker(context)
+    assert corners.frame is not None
+    markers = context.sheet.markers
+    return still_there(corners.frame, corners.whole[target].frame, markers[target],
+                       {markers[moving]} if moving in markers else set())
 
 
 def _by_fold(context: RunContext, moving: str, target: str) -> Located | CannotTell:

@@ -25,8 +25,9 @@ import cv2
 import numpy as np
 
 from paperhand.perception.colours import PALETTE
-from paperhand.perception.corners import colour_mask, deproject, rotation_from_quaternion
+from paperhand.perception.corners import colour_mask, rotation_from_quaternion
 from paperhand.perception.fold_edge import PAPER_MIN_GREY
+from paperhand.perception.surface import surface_heights
 from paperhand.robots.interface import CameraIntrinsics, Frame
 from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 
@@ -199,9 +200,7 @@ def evidence(frame: Frame, colours: set[str], table_z: float) -> Evidence:
     hsv = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2HSV)
     masks = {c: colour_mask(hsv, PALETTE[c]) > 0 for c in sorted(colours)}
     sheet = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY) >= PAPER_MIN_GREY
-    rows, cols = np.indices(frame.depth.shape)
-    z = deproject(cols.ravel(), rows.ravel(), frame.depth.ravel().astype(float),
-                  frame.intrinsics)[:, 2].reshape(frame.depth.shape)
+    z = surface_heights(frame)
     hidden = z > table_z + OCCLUDER_M
     for mask in masks.values():
         hidden &= ~mask

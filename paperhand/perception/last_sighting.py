@@ -18,7 +18,8 @@ import cv2
 import numpy as np
 
 from paperhand.perception.colours import PALETTE
-from paperhand.perception.corners import colour_mask, deproject
+from paperhand.perception.corners import colour_mask
+from paperhand.perception.surface import surface_heights
 from paperhand.robots.interface import CameraIntrinsics, Frame
 
 COVER_M = 0.0015
@@ -46,7 +47,6 @@ class SightingCheck:
     under_corner: float
     consistent: bool
     problem: str | None
-    shown_px: int = 0
 
 
 def still_there(now: Frame, whole: Frame, colour: str, covers: set[str]) -> SightingCheck:
@@ -70,8 +70,8 @@ def still_there(now: Frame, whole: Frame, colour: str, covers: set[str]) -> Sigh
     stray = int((shows & near & ~rim).sum())
     if stray > MAX_STRAY_PX:
         return SightingCheck(0.0, 0.0, False, f"{stray} px of its colour show beside where it was")
-    height = _heights(whole)[inner]
-    covered = _heights(now)[inner] > float(np.median(height)) + COVER_M
+    height = surface_heights(whole)[inner]
+    covered = surface_heights(now)[inner] > float(np.median(height)) + COVER_M
     by_corner = np.zeros_like(covered)
     for other in covers:
         by_corner |= (colour_mask(hsv, PALETTE[other]) > 0)[inner]
@@ -83,9 +83,8 @@ def still_there(now: Frame, whole: Frame, colour: str, covers: set[str]) -> Sigh
     if bare > MAX_BARE:
         return SightingCheck(shown, under, False, f"{bare:.0%} of where it was shows bare paper")
     if shown < MIN_SHOWN:
-        return SightingCheck(shown, under, True, f"only {shown:.0%} of it shows",
-                             int(showing.sum()))
-    return SightingCheck(shown, under, True, None, int(showing.sum()))
+        return SightingCheck(shown, under, True, f"only {shown:.0%} of it shows")
+    return SightingCheck(shown, under, True, None)
 
 
 def _same_view(a: CameraIntrinsics, b: CameraIntrinsics) -> bool:
@@ -93,9 +92,3 @@ def _same_view(a: CameraIntrinsics, b: CameraIntrinsics) -> bool:
             and np.allclose(a.pose.position, b.pose.position, atol=1e-6)
             and np.allclose(a.pose.quaternion, b.pose.quaternion, atol=1e-6))
 
-
-def _heights(frame: Frame) -> np.ndarray:
-    assert frame.depth is not None
-    rows, cols = np.indices(frame.depth.shape)
-    return deproject(cols.ravel(), rows.ravel(), frame.depth.ravel().astype(float),
-                     frame.intrinsics)[:, 2].reshape(frame.depth.shape)

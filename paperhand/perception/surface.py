@@ -1,4 +1,5 @@
-"""Heights of what the depth camera sees above given table points (sheet, fingers, anything)."""
+"""Heights of what the depth camera sees: at every pixel, or above given table points (sheet,
+fingers, anything)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,15 @@ import numpy as np
 
 from paperhand.perception.corners import deproject, rotation_from_quaternion
 from paperhand.robots.interface import Frame
+
+
+def surface_heights(frame: Frame) -> np.ndarray:
+    """The height (m, base frame) of the surface each pixel of the depth image sees."""
+    if frame.depth is None:
+        raise ValueError(f"camera {frame.camera!r} gives no depth image")
+    rows, cols = np.indices(frame.depth.shape)
+    return deproject(cols.ravel(), rows.ravel(), frame.depth.ravel().astype(float),
+                     frame.intrinsics)[:, 2].reshape(frame.depth.shape)
 
 
 def heights_above(frame: Frame, points_xy: np.ndarray, window_px: int = 3) -> np.ndarray:

@@ -133,12 +133,11 @@ class AdjustCorners(ScriptedPrimitive):
         for look_number in range(p.cover_looks):
             self.look()
             where = locate(self.context, p.bring, p.onto)
-            corners = tracker(self.context)
+            frame = tracker(self.context).frame
             if not isinstance(where, Located):
                 return f"; cannot tell where {p.onto} is ({where.reason}), no final alignment"
-            position = where.position
-            assert corners.frame is not None  # the look above
-            offset = cover_offset(corners.frame, colour, position, side)
+            assert frame is not None  # the look above
+            offset = cover_offset(frame, colour, where.position, side)
             self.context.signal(f"cover_{p.bring}{p.onto}_mm", offset.width_m * 1000)
             if offset.direction is None or offset.width_m * 1000 <= p.cover_within_mm:
                 return f"; {p.onto}'s marker covered after {look_number} more"
