@@ -74,3 +74,37 @@ def test_cut_short_goes_straight_back_to_the_boundary():
     assert back(mid) == pytest.approx(stroke(mid))
     assert back(mid + 0.05) == pytest.approx(s.boundary_posture)
     assert finger_strokes.stop(context, "feed_finger", mid) == pytest.approx(mid + 0.05)
+
+
+class _Recorder:
+    """Just enough of a robot for the stroke hand-over: the reference each group follows."""
+
+    def __init__(self) -> None:
+        self.references: dict = {}
+
+    def joint_positions(self, group: str) -> np.ndarray:
+        return np.array([0.3, 0.9])
+
+    def set_joint_reference(self, group: str, reference) -> None:
+        self.references[group] = reference
+
+
+def test_a_stroke_queued_behind_an_early_return_keeps_that_return_smooth():
+    """Feed left at once on overlap (§6.2) and taken up again before its finger is back on
+    the boundary: the finger finishes the way back, then strokes; its reference never jumps."""
+    from paperhand.behaviours import finger_strokes
+    from paperhand.behaviours.context import RunContext
+    from paperhand.sheet import SheetSpec
+
+    robot = _Recorder()
+    context = RunContext(robot=robot, sheet=SheetSpec(size_mm=(91, 55), kind="stack", count=2))
+    s = _sinusoid(boundary=5.297)
+    finger_strokes.start(context, "feed_finger", s, 0.0, None, 0.08)
+    finger_strokes.cut_short(context, "feed_finger", 0.5, 0.08)  # mid-stroke, back by 0.58 s
+    back = robot.references["feed_finger"]
+    stroke = finger_strokes.start(context, "feed_finger", s, 0.52, 3, 0.08)
+    reference = robot.references["feed_finger"]
+    before = [back(t) for t in np.arange(0.5, 0.52, 0.001)]
+    path = np.array(before + [reference(t) for t in np.arange(0.52, stroke.end_s, 0.001)])
+    assert np.abs(np.diff(path, axis=0)).max() < 0.02  # rad per ms: no jump
+    assert reference(stroke.start_s + 0.1) == pytest.approx(stroke(stroke.start_s + 0.1))

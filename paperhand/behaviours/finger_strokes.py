@@ -8,12 +8,17 @@ strokes sent go to ``context.signals`` as ``<counter>`` (e.g. ``feed_ops``).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from paperhand.behaviours.context import RunContext
+from paperhand.robots.interface import JointReference
 from paperhand.robots.periodic import PeriodicStroke, Sinusoid
 
 MEMORY_KEY = "strokes"
+REFERENCE_KEY = "stroke_references"
+"""What each group's controller follows: the last stroke, or a hand-over to it."""
 FEED_PRESS_KEY = "feed_press_posture"
 """The boundary posture of the last feed stroke: where the feed finger presses the top sheet
 (returns hold it there, a little lighter, however many follow one another)."""
@@ -21,6 +26,36 @@ SETTLED_RAD = 0.05
 """A finger this close (every joint) to a stroke's boundary starts it with a short settle
 instead of an approach and lead-in: it is already on its path."""
 SETTLE_S = 0.02
+
+
+@dataclass(frozen=True)
+class Handover:
+    """The finger follows ``previous`` until ``at_s`` (where it reaches its boundary), then
+    ``following``: a stroke queued behind one still under way never cuts its approach."""
+
+    previous: JointReference
+    following: JointReference
+    at_s: float
+
+    def __call__(self, t: float) -> np.ndarray:
+        return self.previous(t) if t < self.at_s else self.following(t)
+
+
+def _send(
+    context: RunContext, group: str, stroke: PeriodicStroke, now: float, begin_s: float
+) -> None:
+    """Hand ``stroke`` (beginning at ``begin_s``) to the robot; what the finger follows now
+    keeps it until then."""
+    sent = context.memory.setdefault(REFERENCE_KEY, {})
+    previous = sent.get(group)
+    while isinstance(previous, Handover) and now >= previous.at_s:
+        previous = previous.following  # a hand-over already made
+    reference: JointReference = stroke
+    if previous is not None and begin_s > now:
+        reference = Handover(previous, stroke, begin_s)
+    context.memory[MEMORY_KEY][group] = stroke
+    sent[group] = reference
+    context.robot.set_joint_reference(group, reference)
 
 
 def running(context: RunContext, group: str) -> PeriodicStroke | None:
@@ -68,8 +103,7 @@ def start(
         approach = approach_s
     lead_in = lead_in and strokes != 0
     stroke = PeriodicStroke(sinusoid, begin, origin, strokes, approach, lead_in=lead_in)
-    context.memory[MEMORY_KEY][group] = stroke
-    context.robot.set_joint_reference(group, stroke)
+    _send(context, group, stroke, now, begin)
     return stroke
 
 
@@ -90,8 +124,7 @@ def cut_short(context: RunContext, group: str, now: float, approach_s: float) ->
     posture = stroke.sinusoid.boundary_posture
     zeros = np.zeros_like(posture)
     back = PeriodicStroke(Sinusoid(zeros, posture, zeros, 1.0), now, stroke(now), 0, approach_s)
-    context.memory[MEMORY_KEY][group] = back
-    context.robot.set_joint_reference(group, back)
+    _send(context, group, back, now, now)
     return back
 
 
