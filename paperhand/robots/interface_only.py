@@ -71,6 +71,9 @@ class InterfaceOnly(HandArm):
     def fingertip_force(self, fingertip: str) -> np.ndarray:
         return self.__backend.fingertip_force(fingertip)
 
+    def range_m(self, sensor: str) -> float:
+        return self.__backend.range_m(sensor)
+
     def set_fingertip_target(self, fingertip: str, position: np.ndarray) -> None:
         self.__backend.set_fingertip_target(fingertip, position)
 
