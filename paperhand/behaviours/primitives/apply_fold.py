@@ -298,7 +298,8 @@ class ApplyFold(ScriptedPrimitive):
             return
         half = self._half_crease(geometry)
         line = self._seen_fold(geometry)
-        for _ in range(p.strokes):
+        for number in range(1, p.strokes + 1):
+            self.feedback_message = f"stroking the crease, {number}/{p.strokes}"
             for end in (half, -half):
                 yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
                                        keep_height=False)
