@@ -95,22 +95,39 @@ def test_a_held_wrist_stays_put_while_its_other_finger_moves():
 
 
 
-def test_fold_edge_finds_the_straight_edge_of_the_sheet_near_the_expected_line():
-    from paperhand.perception.fold_edge import fold_edge
-
-    h, w = 120, 160
+def _across_the_fold(paper_to_px: int, hand_from_px: int | None = None) -> Frame:
+    """A frame across which paper (bright, on the table) reaches column ``paper_to_px``; the
+    table is dark; a hand (dark, 5 cm up) covers the columns from ``hand_from_px``."""
+    h, w = 40, 160
     rgb = np.full((h, w, 3), 60, np.uint8)
-    v, u = np.mgrid[0:h, 0:w]
-    rgb[(u + v < 150) & (u > 10) & (v > 10)] = 235  # a triangle whose long edge is u + v = 150
-    intr = CameraIntrinsics(w, h, 200.0, 200.0, 80.0, 60.0, Pose(np.array([0, 0, 0.5]), DOWN))
-    frame = Frame("overhead", 0.0, rgb, intr, np.full((h, w), 0.5, np.float32))
-    # pixel (u, v) -> base (x, y) = ((u - 80), -(v - 60)) * 0.5 / 200: the edge is x - y = c
-    c = (149 - 80 - 60) * 0.5 / 200  # the outline runs through the last paper pixels
-    found = fold_edge(frame, near=np.array([c / 2 + 0.004, -c / 2]), direction=np.array([1, 1]))
-    assert found is not None
-    point, direction = found
-    assert abs(abs(direction @ np.array([1, 1]) / np.sqrt(2)) - 1) < 0.01
-    assert abs((point[0] - point[1]) - c) < 0.002
+    rgb[:, :paper_to_px] = 235
+    depth = np.full((h, w), 0.5, np.float32)
+    if hand_from_px is not None:
+        rgb[:, hand_from_px:] = 140
+        depth[:, hand_from_px:] = 0.45
+    intr = CameraIntrinsics(w, h, 200.0, 200.0, 80.0, 20.0, Pose(np.array([0, 0, 0.5]), DOWN))
+    return Frame("overhead", 0.0, rgb, intr, depth)
+
+
+def test_outer_edge_is_where_the_paper_gives_way_to_the_table():
+    from paperhand.perception.fold_edge import outer_edge
+
+    # pixel u -> x = (u - 80) * 0.5 / 200 m: the paper ends at u = 119, x = 0.0975 m
+    frame = _across_the_fold(paper_to_px=120)
+    found = outer_edge(frame, np.array([0.05, 0.0]), np.array([1.0, 0.0]), 0.08, table_z=0.0)
+    assert found == pytest.approx(0.0975 - 0.05, abs=0.0015)
+
+
+@pytest.mark.parametrize("start_x, hand_from_px, why", [
+    (0.05, 110, "a hand hides the way before the table shows"),
+    (0.11, None, "the walk starts on the table, off the paper"),
+])
+def test_outer_edge_cannot_tell_through_a_hand_or_off_the_paper(start_x, hand_from_px, why):
+    from paperhand.perception.fold_edge import outer_edge
+
+    frame = _across_the_fold(paper_to_px=120, hand_from_px=hand_from_px)
+    found = outer_edge(frame, np.array([start_x, 0.0]), np.array([1.0, 0.0]), 0.06, table_z=0.0)
+    assert found is None, why
 
 
 def test_sweeps_cover_the_crease_end_to_end_middle_first():
@@ -229,7 +246,7 @@ def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
 
 
 def test_strokes_run_from_the_crease_middle_out_to_each_end_never_across_it(monkeypatch):
-    monkeypatch.setattr(apply_fold, "fold_edge", lambda *_: None)  # the camera sees no edge
+    monkeypatch.setattr(apply_fold, "outer_edge", lambda *_, **__: None)  # no edge seen
     node, robot, geometry, _ = _pinned()
     for _ in node._strokes(geometry):
         robot.advance()

@@ -29,7 +29,7 @@ from paperhand.trace.reader import Trace
 from paperhand.views.run_folder import read_run_trace
 
 COUNT_SIGNALS = ("sheets_past", "sheets_in_view")
-CORNER_PREFIXES = ("corner_", "distance_", "adjust_", "cover_", "fold_seen_")
+CORNER_PREFIXES = ("corner_", "distance_", "adjust_", "cover_", "fold_edge_")
 MAX_SIGNAL_PANELS = 12
 
 

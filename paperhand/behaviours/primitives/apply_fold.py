@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator, Iterator
+from collections.abc import Generator, Iterator
 
 import numpy as np
 from py_trees.common import Status
@@ -23,7 +23,7 @@ from paperhand.behaviours.primitives._fold import (
     up,
 )
 from paperhand.behaviours.registry import primitive
-from paperhand.perception.fold_edge import fold_edge
+from paperhand.perception.fold_edge import outer_edge
 from paperhand.perception.surface import heights_above
 from paperhand.robots.interface import ImpedanceSetpoint
 
@@ -64,7 +64,15 @@ class ApplyFoldParams(FoldParams):
         1, ge=0, le=6,
         description="passes along the crease after the sweeps, each from its middle out to both ends",
     )
-    crease_inset_mm: float = Field(2.0, ge=0, le=10, description="stroke this far inside the fold")
+    crease_inset_mm: float = Field(
+        2.0, ge=0, le=10, description="strokes press this far inside the sheet's outer edge"
+    )
+    track_ahead_mm: float = Field(
+        10.0, ge=0, le=40, description="strokes look for the sheet's edge this far ahead"
+    )
+    track_step_mm: float = Field(
+        5.0, gt=0, le=40, description="strokes look again after each step this long"
+    )
     sweep_spacing_mm: float = Field(
         15.0, gt=2, le=100, description="sweeps cross the crease at most this far apart"
     )
@@ -286,24 +294,56 @@ class ApplyFold(ScriptedPrimitive):
         return force
 
     def _strokes(self, geometry: FoldGeometry) -> Iterator[None]:
-        """Stroke the fold under impedance where the camera sees it now, from the crease's
-        middle out to one end, then again from the middle out to the other. The stroke
-        pushes what slack the loop still has ahead of it; from the middle out, that leaves
-        at the crease's ends. Stroked end to end, the return pass drove it into the other
-        half, where it rose 40 mm in front of the nail and was shoved along with the whole
-        sheet (seed 1: 50 mm across the table, the fold intact but A's last sighting
-        50 mm off)."""
+        """Stroke the fold under impedance from the crease's middle out to one end, then again
+        from the middle out to the other (:meth:`_stroke`). The stroke pushes what slack the
+        loop still has ahead of it; from the middle out, that leaves at the crease's ends.
+        Stroked end to end, the return pass drove it into the other half, where it rose 40 mm
+        in front of the nail and was shoved along with the whole sheet (seed 1: 50 mm across
+        the table, the fold intact but A's last sighting 50 mm off)."""
         p = self.params
-        if not p.strokes:
-            return
         half = self._half_crease(geometry)
-        line = self._seen_fold(geometry)
         for number in range(1, p.strokes + 1):
             self.feedback_message = f"stroking the crease, {number}/{p.strokes}"
             for end in (half, -half):
-                yield from self._press({PRESS: line(0.0)}, p.press_force_n, clearance_m=0.01,
-                                       keep_height=False)
-                yield from self.move({PRESS: line(end)}, p.speed_mm_s)
+                yield from self._stroke(geometry, end)
+
+    def _stroke(self, geometry: FoldGeometry, end: float) -> Iterator[None]:
+        """From the crease's middle out to ``end`` (m along it), the nail presses
+        ``crease_inset_mm`` inside the sheet's outer edge, which the camera looks for
+        ``track_ahead_mm`` ahead every ``track_step_mm``. Where the layers are not pressed
+        yet, the fold's nose curves inward toward the crease's ends; a stroke along a straight
+        line there leaves the paper and presses the table (measured on a folded 15 cm sheet:
+        the nail on the table, no force on the paper, for the last third of each stroke)."""
+        p = self.params
+        inset = p.crease_inset_mm / 1000.0
+        sign = 1.0 if end > 0 else -1.0
+        edge = self._outer_edge(geometry, 0.0)
+        across = (0.0 if edge is None else edge) - inset
+        yield from self._press({PRESS: geometry.point(across, 0.0, CONTACT_HEIGHT_M)},
+                               p.press_force_n, clearance_m=0.01, keep_height=False)
+        step = p.track_step_mm / 1000.0
+        stops = [*np.arange(step, abs(end), step), abs(end)]
+        for along in (sign * a for a in stops):
+            ahead = along + sign * p.track_ahead_mm / 1000.0
+            edge = self._outer_edge(geometry, float(np.clip(ahead, -abs(end), abs(end))))
+            if edge is not None:
+                across = edge - inset
+            yield from self.move({PRESS: geometry.point(across, along, CONTACT_HEIGHT_M)},
+                                 p.speed_mm_s, settle_s=0.0)
+
+    def _outer_edge(self, geometry: FoldGeometry, along: float) -> float | None:
+        """Where the camera sees the folded sheet end across the fold at ``along`` (m from the
+        crease toward the moving side, so negative where the fold lies inside its line)."""
+        inside = -(geometry.reach_m - abs(along)) + 0.005  # on the fold, by the sheet's edge
+        start = max(self._beyond_pins(geometry), inside)
+        found = outer_edge(self.robot.camera_frame(CAMERA),
+                           geometry.point(start, along, 0.0)[:2], geometry.toward,
+                           length_m=0.02 - start, table_z=geometry.table_z)
+        if found is None:
+            return None
+        edge = start + found
+        self.context.signal("fold_edge_mm", edge * 1000)
+        return edge
 
     def _half_crease(self, geometry: FoldGeometry) -> float:
         """How far sweeps and strokes reach from the crease's middle along it (m)."""
@@ -330,18 +370,3 @@ class ApplyFold(ScriptedPrimitive):
         nose = float(across[standing[-1]])
         spot = geometry.point(nose - p.nose_inset_mm / 1000.0, along, CONTACT_HEIGHT_M)
         return spot, geometry.table_z + float(np.max(heights[paper])) + 0.02
-
-    def _seen_fold(self, geometry: FoldGeometry) -> Callable[[float], np.ndarray]:
-        """Stroke positions along the fold as the camera sees it now (the folded sheet's
-        straight edge near the crease), inset into the fold; the measured crease if unseen."""
-        inset = self.params.crease_inset_mm / 1000.0
-        found = fold_edge(self.robot.camera_frame(CAMERA), geometry.mid, geometry.along)
-        if found is None:
-            return lambda along: geometry.point(-inset, along, CONTACT_HEIGHT_M)
-        point, direction = found
-        inward = np.array([direction[1], -direction[0]])
-        if inward @ geometry.toward > 0:
-            inward = -inward
-        centre = point + direction * float((geometry.mid - point) @ direction) + inward * inset
-        self.context.signal("fold_seen_offset_mm", float((centre - geometry.mid) @ geometry.toward) * 1000)
-        return lambda along: np.r_[centre + direction * along, geometry.table_z + CONTACT_HEIGHT_M]
