@@ -58,12 +58,7 @@ class CardStackParams(Params):
     fingertip_friction: float = Field(1.5, gt=0.0, le=3.0, description="rubber vs card")
     press_depth_mm: float = Field(2.5, ge=0.5, le=6.0, description="feed tip into the face")
     contact_from_edge_mm: float = Field(
-        15.0,
-        ge=2.0,
-        le=40.0,
-        description="feed contact behind the top card's leading edge: the feed flank starts "
-        "7.6 mm farther back, so it reaches cards staggered up to ~22 mm behind the top one; "
-        "above ~17 the return tip comes within 1 mm of the case wall's end",
+        10.0, ge=2.0, le=40.0, description="feed contact behind the top card's leading edge"
     )
     lean_deg: float = Field(20.0, ge=0.0, le=30.0, description="back onto the wall")
     stagger_mm: float = Field(1.0, gt=0.0, le=5.0, description="card i+1 behind card i")
