@@ -133,12 +133,13 @@ def test_outer_edge_cannot_tell_through_a_hand_or_off_the_paper(start_x, hand_fr
 def test_sweeps_cover_the_crease_end_to_end_middle_first():
     node = ApplyFold("apply_fold", ApplyFoldParams(bring="C", onto="A"))
     positions = node._sweep_positions(_diagonal_fold())
-    assert positions[0] == 0.0
+    spacing = node.params.sweep_spacing_mm / 1000.0
+    assert abs(positions[0]) <= spacing / 2 + 1e-9  # the one nearest the middle first
     assert np.all(np.diff(np.abs(positions)) > -1e-9)  # outward from the middle
     ends = 0.106 - 0.004  # end_margin_mm
     assert np.isclose(min(positions), -ends) and np.isclose(max(positions), ends)
     gaps = np.diff(sorted(positions))
-    assert gaps.max() <= 0.015 + 1e-9 and np.allclose(gaps, gaps[0])
+    assert gaps.max() <= spacing + 1e-9 and np.allclose(gaps, gaps[0])
 
 
 def test_the_pinning_hand_reaches_the_flap_corner_with_its_third_finger_held_still():
@@ -255,7 +256,8 @@ def test_strokes_run_from_the_crease_middle_out_to_each_end_never_across_it(monk
     passes = np.split(down, np.flatnonzero(np.diff(down) > 1) + 1)  # lifted in between
     along = [(nail[i, :2] - geometry.mid) @ geometry.along for i in passes]
     half = node._half_crease(geometry)
-    assert len(along) == 2
-    assert along[0][0] == pytest.approx(0.0, abs=1e-6) and along[0][-1] == pytest.approx(half)
-    assert along[1][0] == pytest.approx(0.0, abs=1e-6) and along[1][-1] == pytest.approx(-half)
-    assert np.all(np.diff(along[0]) >= -1e-9) and np.all(np.diff(along[1]) <= 1e-9)
+    assert len(along) == 2 * node.params.strokes
+    for out, back in zip(along[::2], along[1::2], strict=True):
+        assert out[0] == pytest.approx(0.0, abs=1e-6) and out[-1] == pytest.approx(half)
+        assert back[0] == pytest.approx(0.0, abs=1e-6) and back[-1] == pytest.approx(-half)
+        assert np.all(np.diff(out) >= -1e-9) and np.all(np.diff(back) <= 1e-9)

@@ -59,9 +59,9 @@ class ApplyFoldParams(FoldParams):
         -20.0, ge=-100, le=60, description="nail's first hold: this far beyond the pins (toward "
         "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
     )
-    speed_mm_s: float = Field(25.0, gt=0, le=100, description="speed of sweeps and strokes")
+    speed_mm_s: float = Field(50.0, gt=0, le=100, description="speed of sweeps and strokes")
     strokes: int = Field(
-        1, ge=0, le=6,
+        2, ge=0, le=6,
         description="passes along the crease after the sweeps, each from its middle out to both ends",
     )
     crease_inset_mm: float = Field(
@@ -74,7 +74,7 @@ class ApplyFoldParams(FoldParams):
         5.0, gt=0, le=40, description="strokes look again after each step this long"
     )
     sweep_spacing_mm: float = Field(
-        15.0, gt=2, le=100, description="sweeps cross the crease at most this far apart"
+        30.0, gt=2, le=100, description="sweeps cross the crease at most this far apart"
     )
     nose_inset_mm: float = Field(
         3.0, ge=0, le=30, description="sweeps end this far inside the fold's outer edge, its nose"
@@ -83,7 +83,7 @@ class ApplyFoldParams(FoldParams):
         4.0, gt=0, le=30, description="the nose: the outermost point across the fold standing "
         "this high above the table"
     )
-    hold_at_nose_s: float = Field(0.6, gt=0, le=5, description="press at the end of each sweep")
+    hold_at_nose_s: float = Field(0.3, gt=0, le=5, description="press at the end of each sweep")
     end_margin_mm: float = Field(
         4.0, ge=0, le=30, description="sweeps and strokes stay this far inside the crease's ends"
     )
@@ -268,7 +268,8 @@ class ApplyFold(ScriptedPrimitive):
 
     def _sweep_positions(self, geometry: FoldGeometry) -> list[float]:
         """Where the sweeps cross the crease (m from its middle along it): evenly from end to
-        end at most ``sweep_spacing_mm`` apart, middle first and outward."""
+        end at most ``sweep_spacing_mm`` apart, the one nearest the middle first, then
+        outward."""
         half = self._half_crease(geometry)
         count = int(np.ceil(2 * half / (self.params.sweep_spacing_mm / 1000.0))) + 1
         positions = np.linspace(-half, half, count).tolist()
