@@ -261,3 +261,36 @@ def test_strokes_run_from_the_crease_middle_out_to_each_end_never_across_it(monk
         assert out[0] == pytest.approx(0.0, abs=1e-6) and out[-1] == pytest.approx(half)
         assert back[0] == pytest.approx(0.0, abs=1e-6) and back[-1] == pytest.approx(-half)
         assert np.all(np.diff(out) >= -1e-9) and np.all(np.diff(back) <= 1e-9)
+
+
+def test_a_stroke_presses_inside_the_edge_it_sees_ahead_where_the_nose_curves_inward(
+        monkeypatch):
+    geometry = _diagonal_fold()
+
+    def nose(along: float) -> float:
+        """The sheet's outer edge (m from the crease toward the moving side): at the line in the
+        middle, curving 15 mm inside it toward the crease's ends."""
+        return -0.015 * (along / geometry.reach_m) ** 2
+
+    def seen(frame, start, direction, length_m, table_z):
+        along = float((np.asarray(start) - geometry.mid) @ geometry.along)
+        across = float((np.asarray(start) - geometry.mid) @ geometry.toward)
+        return nose(along) - across
+
+    monkeypatch.setattr(apply_fold, "outer_edge", seen)
+    node, robot, _, _ = _pinned()
+    end = node._half_crease(geometry)
+    for _ in node._stroke(geometry, end):
+        robot.advance()
+    inset = node.params.crease_inset_mm / 1000.0
+    ahead = node.params.track_ahead_mm / 1000.0
+    step = node.params.track_step_mm / 1000.0
+    down = [p for t, p in robot.commands if t == PRESS and p[2] <= CONTACT_HEIGHT_M + 1e-9]
+    along = np.array([(p[:2] - geometry.mid) @ geometry.along for p in down])
+    across = np.array([(p[:2] - geometry.mid) @ geometry.toward for p in down])
+    stops = np.flatnonzero((np.abs(along / step - np.round(along / step)) < 1e-6) & (along > 0))
+    assert len(stops) >= 10
+    for k in stops:  # where each step ends, the nail presses inside the edge seen ahead of it
+        assert across[k] == pytest.approx(nose(min(along[k] + ahead, end)) - inset, abs=1e-6)
+    assert along[-1] == pytest.approx(end)
+    assert across[-1] < -0.012  # followed the nose inward, 15 mm at the crease's end
