@@ -7,9 +7,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from paperhand.perception.corners import rotation_from_quaternion
-from paperhand.perception.surface import heights_above
-from paperhand.robots.interface import CameraIntrinsics, Frame
+from paperhand.perception.surface import heights_above, table_pixels
+from paperhand.robots.interface import Frame
 
 PAPER_MIN_GREY = 150
 """Paper is the bright part of the image; the table is dark."""
@@ -33,11 +32,10 @@ def outer_edge(
     points = np.asarray(start, dtype=float)[:2] + offsets[:, None] * unit
     heights = heights_above(frame, points, window_px=0) - table_z
     grey = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
-    intr = frame.intrinsics
     bright = np.zeros(len(points), dtype=bool)
-    for i, pixel in enumerate(_pixels(points, intr)):
+    for i, pixel in enumerate(table_pixels(frame.intrinsics, points)):
         if pixel is not None:
-            bright[i] = grey[pixel[1], pixel[0]] >= PAPER_MIN_GREY
+            bright[i] = grey[pixel[3], pixel[2]] >= PAPER_MIN_GREY
     if not bright[0]:
         return None
     last = 0.0
@@ -50,15 +48,3 @@ def outer_edge(
             return last
     return None
 
-
-def _pixels(points_xy: np.ndarray, intr: CameraIntrinsics) -> list[tuple[int, int] | None]:
-    """The pixel each table point projects to, None outside the image."""
-    rotation = rotation_from_quaternion(intr.pose.quaternion)
-    out: list[tuple[int, int] | None] = []
-    for x, y in points_xy:
-        local = rotation.T @ (np.array([x, y, 0.0]) - intr.pose.position)
-        u = round(intr.fx * local[0] / local[2] + intr.cx) if local[2] > 0 else -1
-        v = round(intr.fy * local[1] / local[2] + intr.cy) if local[2] > 0 else -1
-        inside = 0 <= u < intr.width and 0 <= v < intr.height
-        out.append((u, v) if inside else None)
-    return out
