@@ -32,3 +32,22 @@ def test_camera_finds_every_marker_within_a_millimetre_and_a_half():
         assert metrics["creased_edges"] == 0 and not metrics["crease_formed"]
     finally:
         world.close()
+
+
+def test_a_frame_is_the_same_whoever_else_looks():
+    """Camera noise depends on (seed, camera, physics step) only: a frame a video or a trace
+    renders in between leaves the frames the behaviours see unchanged."""
+    params, sheet = OrigamiParams(fold=("C", "A")), SheetSpec.square()
+    frames = []
+    for extra_looks in (0, 3):
+        world = build(params, sheet, seed=5)
+        try:
+            robot = world.robot
+            for _ in range(extra_looks):
+                robot.camera_frame("overhead")
+            robot.advance()
+            frames.append(robot.camera_frame("overhead"))
+        finally:
+            world.close()
+    assert np.array_equal(frames[0].rgb, frames[1].rgb)
+    assert np.array_equal(frames[0].depth, frames[1].depth)

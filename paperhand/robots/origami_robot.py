@@ -69,7 +69,7 @@ class DualArmRobot(HandArm):
     ) -> None:
         self.model, self.data = model, data
         self._after_step, self._grip = after_step, grip
-        self._rng = rng
+        self._camera_seed = int(rng.integers(2**63))
         self._decision = decision_period_s
         self._cameras = {c.name: c for c in cameras}
         self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
@@ -293,14 +293,21 @@ class DualArmRobot(HandArm):
         renderer.update_scene(self.data, camera)
         depth = renderer.render().astype(np.float32)
         renderer.disable_depth_rendering()
+        noise = self._frame_noise(camera)
         if spec.rgb_noise > 0:
-            noise = self._rng.normal(0.0, spec.rgb_noise, rgb.shape)
-            rgb = np.clip(rgb + noise, 0, 255).astype(np.uint8)
-        if spec.depth_noise_m > 0:
-            depth = depth + self._rng.normal(0.0, spec.depth_noise_m, depth.shape).astype(
-                np.float32
+            rgb = np.clip(rgb + noise.normal(0.0, spec.rgb_noise, rgb.shape), 0, 255).astype(
+                np.uint8
             )
+        if spec.depth_noise_m > 0:
+            depth = depth + noise.normal(0.0, spec.depth_noise_m, depth.shape).astype(np.float32)
         return Frame(camera, self.time_s, rgb, self.camera_intrinsics(camera), depth)
+
+    def _frame_noise(self, camera: str) -> np.random.Generator:
+        """The noise of a frame depends on (seed, camera, physics step) alone, so a frame that
+        a video or a trace renders leaves every frame the behaviours see as it was."""
+        step = round(self.data.time / self.model.opt.timestep)
+        index = list(self._cameras).index(camera)
+        return np.random.default_rng((self._camera_seed, index, step))
 
     # Time -----------------------------------------------------------------------------
     def advance(self) -> None:
