@@ -76,7 +76,7 @@ def test_layer_order_counts_the_checks_where_the_flap_lies_under_the_fixed_part(
     _, below = _folded_onto_a(mesh, -0.0003)
     xy = mesh.points[:, :2]
     interior = np.flatnonzero(((xy > 1e-6) & (xy < np.array(SIZE) - 1e-6)).all(axis=1))
-    order = LayerOrder(line, mesh.points, interior, SPACING)
+    order = LayerOrder(line, mesh.points, mesh.triangles, interior, SPACING)
     order.check(mesh.points)  # flat: nothing overlaps
     order.check(above)
     assert order.report()["layer_crossed_checks"] == 0

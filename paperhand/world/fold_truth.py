@@ -78,38 +78,69 @@ def fixed_part_drift_mm(line: FoldLine, rest: np.ndarray, start: np.ndarray,
 
 class LayerOrder:
     """Watches, step after step, that the moving part stays above the fixed part wherever it
-    lies on it: interior vertices more than one mesh spacing on either side of the crease,
-    paired where they overlap within ``overlap_m`` in the table plane while both lie within
-    ``low_m`` of the table. A pair whose moving vertex is below its fixed one there has crossed
-    (paper passed through paper). Higher up, or at the sheet's edge, a layer may legitimately
-    wrap round another (a corner hanging past the sheet's edge onto the table)."""
+    lies on it. Each interior vertex of the moving part (more than one mesh spacing from the
+    crease) is measured against the fixed part's surface right under it: the triangle of the
+    fixed part (all three vertices more than one spacing on the other side) that contains it
+    in the table plane, interpolated there, where both lie within ``low_m`` of the table. A
+    vertex below that surface has crossed (paper passed through paper); pressed flat it lies
+    two paper radii above it. Higher up, a layer may legitimately wrap round another, and
+    beyond the fixed part's edge there is nothing to be below (a corner hanging past the
+    sheet's edge onto the table)."""
 
-    def __init__(self, line: FoldLine, rest: np.ndarray, interior: np.ndarray, spacing_m: float,
-                 overlap_m: float = 0.0025, low_m: float = 0.002) -> None:
+    def __init__(self, line: FoldLine, rest: np.ndarray, triangles: np.ndarray,
+                 interior: np.ndarray, spacing_m: float, low_m: float = 0.002) -> None:
         side = line.side(rest)
         inside = np.zeros(len(rest), dtype=bool)
         inside[interior] = True
+        self.rest = rest
         self.moving = np.flatnonzero((side > spacing_m) & inside)
-        self.fixed = np.flatnonzero((side < -spacing_m) & inside)
-        self.overlap_m, self.low_m = overlap_m, low_m
+        self.triangles = triangles[(side[triangles] < -spacing_m).all(axis=1)]
+        self.low_m = low_m
         self.checks = 0
         self.crossed_checks = 0
         self.least_gap_m = float("inf")
+        self.first_crossed_s = float("nan")
+        self.deepest: tuple[float, np.ndarray] | None = None
 
-    def check(self, vertices: np.ndarray) -> None:
+    def check(self, vertices: np.ndarray, time_s: float = float("nan")) -> None:
         self.checks += 1
-        up, down = vertices[self.moving], vertices[self.fixed]
-        up, down = up[up[:, 2] < self.low_m], down[down[:, 2] < self.low_m]
-        apart = np.linalg.norm(up[:, None, :2] - down[None, :, :2], axis=2)
-        i, j = np.nonzero(apart < self.overlap_m)
+        moving = self.moving[vertices[self.moving, 2] < self.low_m]
+        triangles = self.triangles[(vertices[self.triangles, 2] < self.low_m).all(axis=1)]
+        if moving.size == 0 or triangles.size == 0:
+            return
+        p = vertices[moving, None, :2]
+        a, b, c = (vertices[triangles[:, k], None, :].transpose(1, 0, 2) for k in range(3))
+        v0, v1, v2 = b[..., :2] - a[..., :2], c[..., :2] - a[..., :2], p - a[..., :2]
+        denom = v0[..., 0] * v1[..., 1] - v0[..., 1] * v1[..., 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = (v2[..., 0] * v1[..., 1] - v2[..., 1] * v1[..., 0]) / denom
+            w = (v0[..., 0] * v2[..., 1] - v0[..., 1] * v2[..., 0]) / denom
+        under = (u >= 0) & (w >= 0) & (u + w <= 1) & (np.abs(denom) > 1e-12)
+        i, j = np.nonzero(under)
         if i.size == 0:
             return
-        gap = float((up[i, 2] - down[j, 2]).min())
-        self.least_gap_m = min(self.least_gap_m, gap)
+        surface = ((1 - u - w) * a[..., 2] + u * b[..., 2] + w * c[..., 2])[i, j]
+        gaps = vertices[moving[i], 2] - surface
+        k = int(np.argmin(gaps))
+        gap = float(gaps[k])
+        if gap < self.least_gap_m:
+            self.least_gap_m = gap
+            if gap < 0:
+                self.deepest = (time_s, self.rest[moving[i[k]], :2].copy())
         if gap < 0:
             self.crossed_checks += 1
+            if self.crossed_checks == 1:
+                self.first_crossed_s = time_s
 
-    def report(self) -> dict[str, float | int]:
+    def report(self) -> dict[str, object]:
         least = self.least_gap_m if np.isfinite(self.least_gap_m) else float("nan")
-        return {"layer_checks": self.checks, "layer_crossed_checks": self.crossed_checks,
-                "layer_gap_min_mm": least * 1000}
+        out: dict[str, object] = {"layer_checks": self.checks,
+                                  "layer_crossed_checks": self.crossed_checks,
+                                  "layer_gap_min_mm": least * 1000}
+        if self.deepest is not None:
+            out["layer_crossed_first_s"] = self.first_crossed_s
+            out["layer_crossed_deepest"] = {
+                "time_s": self.deepest[0],
+                "rest_xy_mm": [float(v * 1000) for v in self.deepest[1]],
+            }
+        return out

@@ -143,8 +143,8 @@ class OrigamiWorld(SimWorld):
         self.start_positions = self._vertices().copy()
         xy, edge = self.rest_points[:, :2], 1e-6
         interior = np.flatnonzero(((xy > edge) & (xy < size - edge)).all(axis=1))
-        self.layers = LayerOrder(self._fold_line(), self.rest_points, interior,
-                                 params.mesh_spacing_mm / 1000.0)
+        self.layers = LayerOrder(self._fold_line(), self.rest_points, self.mesh.triangles,
+                                 interior, params.mesh_spacing_mm / 1000.0)
         self._steps = 0
 
     @property
@@ -164,7 +164,7 @@ class OrigamiWorld(SimWorld):
         x = self._vertices()
         self._steps += 1
         if self._steps % LAYER_CHECK_STEPS == 0:
-            self.layers.check(x)
+            self.layers.check(x, float(data.time))
         if x[:, 2].min() < -0.005 or np.abs(x[:, :2]).max() > TABLE_HALF_M:
             raise RobotFault("the sheet left the table", float(data.time))
         for f in dual_arm.FINGERTIPS:
