@@ -148,19 +148,67 @@ class Follower:
         )
 
 
-def _back_wall(
-    g: StackGeometry, quat: str, size: str, pos: np.ndarray, fric: str, follower: Follower | None
+FINGER_SLOT_HALF_HEIGHT = 0.008
+"""Half the height of the follower plate's slot around the fingers' plane (the fingertips'
+card-contact geoms reach 6 mm above and below it)."""
+
+
+def _follower_plate(
+    g: StackGeometry, geom: str, mass: float, half_len: float, wall_t: float, half_h: float
 ) -> str:
-    geom = (
-        f'<geom name="case_wall" type="box" size="{size}" {fric} rgba="0.4 0.35 0.3 1" '
-        f"{CASE_CONTYPE}"
+    """The follower plate's geoms, in its own frame (x along d, z up the leaned plate).
+
+    In front of the last card's rest leading edge no card lies between the plate and the feed
+    finger, so there the plate has a slot at the fingers' height: the feed tip's stroke runs
+    through it instead of striking the plate and holding it (and the last cards) back as the
+    stack thins. Above and below the slot the plate still backs the staircase of card fronts.
+    """
+    front = g.leading_d - 0.004
+    rear = front - 2 * half_len
+    slot_from = max(min(g.leading_d - (g.count - 1) * g.stagger, front), rear)
+    mid = 0.5 * (rear + front)
+    # (x half-length, z half-height, x centre, z centre) of each piece
+    pieces = [((slot_from - rear) / 2, half_h, 0.5 * (rear + slot_from) - mid, 0.0)]
+    if front - slot_from > 1e-4:
+        # the fingers' plane, in the plate's height coordinate on its front face
+        centre_z = half_h * np.cos(g.lean)
+        u = (g.finger_z - centre_z - 0.5 * wall_t * np.sin(g.lean)) / np.cos(g.lean)
+        x = 0.5 * (slot_from + front) - mid
+        for low, high in (
+            (-half_h, u - FINGER_SLOT_HALF_HEIGHT),
+            (u + FINGER_SLOT_HALF_HEIGHT, half_h),
+        ):
+            if high - low > 1e-4:
+                pieces.append(((front - slot_from) / 2, (high - low) / 2, x, (low + high) / 2))
+    area = sum(hx * hz for hx, hz, _, _ in pieces)
+    names = ["case_wall", "case_wall_below_slot", "case_wall_above_slot"]
+    return "\n    ".join(
+        f'<geom name="{name}" type="box" size="{hx:.6g} {wall_t / 2:.6g} {hz:.6g}" '
+        f'pos="{cx:.6g} 0 {cz:.6g}" mass="{mass * hx * hz / area:.6g}" {geom}/>'
+        for name, (hx, hz, cx, cz) in zip(names, pieces, strict=False)
     )
+
+
+def _back_wall(
+    g: StackGeometry,
+    quat: str,
+    size: tuple[float, float, float],
+    pos: np.ndarray,
+    fric: str,
+    follower: Follower | None,
+) -> str:
+    half_len, half_t, half_h = size
+    look = f'{fric} rgba="0.4 0.35 0.3 1" {CASE_CONTYPE}'
     if follower is None:
-        return f'  {geom} pos="{_vec(pos)}" quat="{quat}"/>'
+        return (
+            f'  <geom name="case_wall" type="box" size="{half_len:.6g} {half_t} {half_h:.6g}" '
+            f'{look} pos="{_vec(pos)}" quat="{quat}"/>'
+        )
     travel = g.count * (g.thickness + g.contact_margin) + 0.002
+    plate = _follower_plate(g, look, follower.mass, half_len, 2 * half_t, half_h)
     return f"""  <body name="follower" pos="{_vec(pos)}" quat="{quat}" gravcomp="1">
     {follower.joint(travel)}
-    {geom} mass="{follower.mass:.6g}"/>
+    {plate}
   </body>"""
 
 
@@ -175,7 +223,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float, follower: Follower 
     z = 0.032 * np.cos(g.lean)
     n = (back_offset - z * np.sin(g.lean)) / np.cos(g.lean)
     wall_pos = wall_mid * g.d + n * g.n + np.array([0, 0, z])
-    wall_size = f"{(wall_to - wall_from) / 2:.6g} {wall_t / 2} 0.032"
+    wall_size = ((wall_to - wall_from) / 2, wall_t / 2, 0.032)
     # above the fingers the wall runs on past the edge: fed cards lean on it, not fall back
     upper_from, upper_to = wall_to, g.leading_d + 0.1
     upper_half_h = 0.5 * (0.06 - UPPER_WALL_FROM_Z)
