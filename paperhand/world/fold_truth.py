@@ -79,13 +79,13 @@ def fixed_part_drift_mm(line: FoldLine, rest: np.ndarray, start: np.ndarray,
 class LayerOrder:
     """Watches, step after step, that the moving part stays above the fixed part wherever it
     lies on it. Each interior vertex of the moving part (more than one mesh spacing from the
-    crease) is measured against the fixed part's surface right under it: the triangle of the
-    fixed part (all three vertices more than one spacing on the other side) that contains it
-    in the table plane, interpolated there, where both lie within ``low_m`` of the table. A
-    vertex below that surface has crossed (paper passed through paper); pressed flat it lies
-    two paper radii above it. Higher up, a layer may legitimately wrap round another, and
-    beyond the fixed part's edge there is nothing to be below (a corner hanging past the
-    sheet's edge onto the table)."""
+    crease) is measured against the fixed part's surface right under it: the interior triangle
+    of the fixed part (all three vertices interior and more than one spacing on the other side)
+    that contains it in the table plane, interpolated there, where both lie within ``low_m`` of
+    the table. A vertex below that surface has crossed (paper passed through paper); pressed
+    flat it lies two paper radii above it. Higher up, a layer may legitimately wrap round
+    another; at the fixed part's free edge, which can lift, the flap's edge may slip under it
+    without passing through; beyond that edge there is nothing to be below."""
 
     def __init__(self, line: FoldLine, rest: np.ndarray, triangles: np.ndarray,
                  interior: np.ndarray, spacing_m: float, low_m: float = 0.002) -> None:
@@ -94,7 +94,8 @@ class LayerOrder:
         inside[interior] = True
         self.rest = rest
         self.moving = np.flatnonzero((side > spacing_m) & inside)
-        self.triangles = triangles[(side[triangles] < -spacing_m).all(axis=1)]
+        fixed = (side[triangles] < -spacing_m) & inside[triangles]
+        self.triangles = triangles[fixed.all(axis=1)]
         self.low_m = low_m
         self.checks = 0
         self.crossed_checks = 0
