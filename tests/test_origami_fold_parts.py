@@ -197,6 +197,15 @@ class _Fingertips(ScriptedHandArm):
     def release_fingertip(self, fingertip: str) -> None:
         self.commands.append((fingertip, np.full(3, np.nan)))
 
+    def joint_positions(self, group: str | None = None) -> np.ndarray:
+        """An arm's sliders: its hand 150 mm beyond its first active fingertip, away from the
+        sheet's centre (each hand keeps its offset to its fingers)."""
+        tips = {"left_arm": PRESS, "right_arm": HOLD}
+        assert group in tips, group
+        tip = self.at[tips[group]]
+        away = tip[:2] / max(np.linalg.norm(tip[:2]), 1e-9)
+        return np.r_[tip[:2] + 0.15 * away, tip[2] + 0.1]
+
 
 def _pinned() -> tuple[ApplyFold, _Fingertips, FoldGeometry, np.ndarray]:
     """apply_fold on the diagonal fold with both pins on their spots and the nail above."""
@@ -223,7 +232,7 @@ def test_each_pin_in_turn_leaves_off_the_sheet_and_presses_its_spot_again():
         assert robot.pressing[tip].target_force_n == node.params.pin_force_n
 
 
-def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
+def test_the_nail_lays_the_corner_down_the_pins_leave_before_it_and_both_hands_clear_the_sheet():
     node, robot, geometry, _ = _pinned()
     for _ in node._corner_sweep(geometry):
         robot.advance()
@@ -242,8 +251,14 @@ def test_the_nail_lays_the_corner_down_then_the_pins_leave_together_before_it():
     assert released == [HOLD, SECOND_HOLD, PRESS]
     first_pin_move = [t for t, _ in robot.commands[:2]]
     assert sorted(first_pin_move) == [HOLD, SECOND_HOLD]  # one move of both
-    nail = [p for t, p in robot.commands if t == PRESS and not np.isnan(p).all()]
-    assert np.allclose(nail[-1][:2], geometry.mid)  # its hand off the corner markers
+    nail_lifts = next(k for k, (t, _) in enumerate(robot.commands) if t == PRESS)
+    assert all(t == PRESS or np.isnan(p).all() or p[2] > 0.04  # the pins are up
+               for t, p in robot.commands[nail_lifts:])
+    for tip, arm in ((HOLD, "right_arm"), (SECOND_HOLD, "right_arm"), (PRESS, "left_arm")):
+        last = [p for t, p in robot.commands if t == tip and not np.isnan(p).all()][-1]
+        hand = robot.joint_positions(arm)
+        for s in np.linspace(0.0, 1.0, 20):  # nothing from fingertip to hand over the sheet
+            assert np.abs(last[:2] + s * (hand[:2] - last[:2])).max() > 0.075 + 0.01, tip
 
 
 def test_strokes_run_from_the_crease_middle_out_to_each_end_never_across_it(monkeypatch):

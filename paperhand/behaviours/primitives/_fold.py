@@ -32,6 +32,10 @@ SECOND_HOLD = "g2"
 """With a holding spread, the holding hand's second finger holds beside ``HOLD``."""
 CORNER_HOLD = "g3"
 """The holding hand's third finger, which ``apply_fold`` uses to pin the flap's corner."""
+ARM_OF = {PINCH: "left_arm", PRESS: "left_arm", HOLD: "right_arm", SECOND_HOLD: "right_arm",
+          CORNER_HOLD: "right_arm"}
+"""The joint group of the arm that carries each finger: its sliders' positions are where the
+hand is."""
 
 
 class FoldParams(Params):
@@ -111,6 +115,20 @@ class FoldGeometry:
         layer out from under the flap."""
         normal, distance = self.exit_direction(position)
         return np.r_[normal * (distance + 0.015), 0.0]
+
+    def leaving_distance(self, position: np.ndarray, direction: np.ndarray) -> float:
+        """How far ``position`` must go along the unit ``direction`` (table plane) to leave the
+        sheet's outline (0 where it is outside already)."""
+        centre = self.outline.mean(axis=0)
+        exits = []
+        for a, b in zip(self.outline, np.roll(self.outline, -1, axis=0), strict=True):
+            edge = (b - a) / np.linalg.norm(b - a)
+            normal = np.array([edge[1], -edge[0]])
+            if normal @ (a - centre) < 0:
+                normal = -normal
+            if normal @ direction > 1e-9:
+                exits.append(float((a - position[:2]) @ normal) / float(normal @ direction))
+        return max(0.0, min(exits, default=0.0))
 
     def point(self, toward_m: float, along_m: float, height_m: float) -> np.ndarray:
         p = self.mid + toward_m * self.toward + along_m * self.along

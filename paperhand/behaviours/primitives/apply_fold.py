@@ -10,6 +10,7 @@ from pydantic import Field
 
 from paperhand.behaviours.origami_vision import CAMERA
 from paperhand.behaviours.primitives._fold import (
+    ARM_OF,
     CORNER_HOLD,
     DUAL_ARM,
     HOLD,
@@ -60,6 +61,11 @@ class ApplyFoldParams(FoldParams):
         "the crease; negative: toward `onto`, by the pinch, where the held wrist reaches)"
     )
     speed_mm_s: float = Field(50.0, gt=0, le=100, description="speed of sweeps and strokes")
+    travel_speed_mm_s: float = Field(
+        120.0, gt=0, le=200, description="speed of the nail's and pins' moves clear of the "
+        "paper: lifts, travel over the fold, approaches down to 5-10 mm above it (the seed's "
+        "arm speed, 0.12 m/s)"
+    )
     strokes: int = Field(
         2, ge=0, le=6,
         description="passes along the crease after the sweeps, each from its middle out to both ends",
@@ -153,7 +159,6 @@ class ApplyFold(ScriptedPrimitive):
         spots: dict[str, np.ndarray],
         force_n: float,
         clearance_m: float = 0.04,
-        speed_mm_s: float = 80.0,
         keep_height: bool = True,
     ) -> Iterator[None]:
         """Bring fingertips down on their ``spots`` from ``clearance_m`` above them (or from
@@ -164,8 +169,9 @@ class ApplyFold(ScriptedPrimitive):
         high = max(float(s[2]) for s in spots.values()) + clearance_m
         if keep_height:
             high = max(high, *(float(h[2]) for h in here.values()))
-        yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, speed_mm_s)
-        yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, speed_mm_s)
+        travel = self.params.travel_speed_mm_s
+        yield from self.move({t: h * [1, 1, 0] + up(high) for t, h in here.items()}, travel)
+        yield from self.move({t: s * [1, 1, 0] + up(high) for t, s in spots.items()}, travel)
         yield from self.move(spots, self.params.speed_mm_s)
         for tip in spots:
             self.robot.set_impedance(tip, self._setpoint(force_n))
@@ -181,7 +187,8 @@ class ApplyFold(ScriptedPrimitive):
         for tip in tips:
             self.robot.set_impedance(tip, None)
         here = {t: self.robot.fingertip_pose(t).position for t in tips}
-        yield from self.move({t: h + up(0.04) for t, h in here.items()}, 40.0, settle_s=0.1)
+        yield from self.move({t: h + up(0.04) for t, h in here.items()},
+                             self.params.travel_speed_mm_s, settle_s=0.1)
         if release:
             for tip in tips:
                 self.release(tip)
@@ -210,7 +217,7 @@ class ApplyFold(ScriptedPrimitive):
         held still so the two pins stay. Free beyond the pins, the corner stands up once the
         nail leaves it, and a sweep pressing the loop by a pin flips it over the pins."""
         clear = self._on_fold(geometry, self.params.pin_mm + 30.0) + up(FOLD_HEIGHT_MAX_M)
-        yield from self.move({PRESS: clear}, 80.0, settle_s=0.0)  # the nail out of its way
+        yield from self.move({PRESS: clear}, self.params.travel_speed_mm_s, settle_s=0.0)
         self.robot.hold_wrist(CORNER_HOLD, True)
         spot = self._on_fold(geometry, self.params.corner_pin_mm)
         yield from self._press({CORNER_HOLD: spot}, self.params.pin_force_n)
@@ -226,7 +233,8 @@ class ApplyFold(ScriptedPrimitive):
         end = self._on_fold(geometry, p.corner_sweep_mm)
         here = self.robot.fingertip_pose(PRESS).position
         high = max(float(here[2]), geometry.table_z + FOLD_HEIGHT_MAX_M)
-        yield from self.move({PRESS: here * [1, 1, 0] + up(high)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: here * [1, 1, 0] + up(high)}, p.travel_speed_mm_s,
+                             settle_s=0.0)
         yield from self._slide(start, end, high, approach_m=0.005)
 
     def _slide(
@@ -235,8 +243,9 @@ class ApplyFold(ScriptedPrimitive):
         """The nail goes over ``start`` at height ``travel_z``, comes down on it (slowly for
         the last ``approach_m``), slides to ``end`` under impedance and presses there."""
         p = self.params
-        yield from self.move({PRESS: start * [1, 1, 0] + up(travel_z)}, 80.0, settle_s=0.0)
-        yield from self.move({PRESS: start + up(approach_m)}, 80.0, settle_s=0.0)
+        yield from self.move({PRESS: start * [1, 1, 0] + up(travel_z)}, p.travel_speed_mm_s,
+                             settle_s=0.0)
+        yield from self.move({PRESS: start + up(approach_m)}, p.travel_speed_mm_s, settle_s=0.0)
         yield from self.move({PRESS: start}, p.speed_mm_s, settle_s=0.0)
         self.robot.set_impedance(PRESS, self._setpoint(p.press_force_n))
         yield from self.wait(0.2)
@@ -245,17 +254,38 @@ class ApplyFold(ScriptedPrimitive):
 
     def _let_go(self, geometry: FoldGeometry) -> Iterator[None]:
         """The pins lift together, one move of their hand, while the nail still holds; then
-        the nail, which leaves over the crease's middle so that its hand does not hide the
-        corner markers from the final look. Lifted one at a time, those still down let the flap
-        turn about them (seed 3 with the corner pin: C rose 8.6 mm as g3 left, before g1 and g2
-        did)."""
+        the nail. Lifted one at a time, those still down let the flap turn about them (seed 3
+        with the corner pin: C rose 8.6 mm as g3 left, before g1 and g2 did). Each hand then
+        leaves the sheet (:meth:`_clear_of_sheet`) so that nothing of it hides a marker from
+        the final look: left over the crease's middle, the nail's finger reached across D's
+        marker and the judge could not tell where A was (seed 1)."""
         pins = [HOLD, SECOND_HOLD] + ([CORNER_HOLD] if self.params.corner_pin_mm else [])
-        yield from self._lift(*pins, release=True)
+        yield from self._lift(*pins)
         yield from self.wait(0.5)
         yield from self._lift(PRESS)
-        away = geometry.point(0.0, 0.0, FOLD_HEIGHT_MAX_M + 0.02)
-        yield from self.move({PRESS: away}, 80.0, settle_s=0.1)
-        self.release(PRESS)
+        yield from self._clear_of_sheet(geometry, pins)
+        yield from self._clear_of_sheet(geometry, [PRESS])
+        for tip in [*pins, PRESS]:
+            self.release(tip)
+
+    def _clear_of_sheet(self, geometry: FoldGeometry, tips: list[str]) -> Iterator[None]:
+        """Fingertips of one hand move together, 60 mm over the table, away from the sheet
+        along the line from the first of them to its hand until they are 30 mm past the
+        sheet's outline: the hand and the fingers then lie beyond the outline too."""
+        here = {t: self.robot.fingertip_pose(t).position.copy() for t in tips}
+        first = here[tips[0]]
+        hand = self.robot.joint_positions(ARM_OF[tips[0]])
+        direction = (hand - first)[:2]
+        if np.linalg.norm(direction) < 1e-6:
+            direction = -geometry.toward
+        direction = direction / np.linalg.norm(direction)
+        shift = geometry.leaving_distance(first, direction) + 0.03
+        height = geometry.table_z + FOLD_HEIGHT_MAX_M
+        goals = {t: np.r_[h[:2] + direction * shift, max(float(h[2]), height)]
+                 for t, h in here.items()}
+        rise = {t: np.r_[here[t][:2], goals[t][2]] for t in tips}
+        yield from self.move(rise, self.params.travel_speed_mm_s, settle_s=0.0)
+        yield from self.move(goals, self.params.travel_speed_mm_s, settle_s=0.1)
 
     def _pinch_leaves(self, geometry: FoldGeometry) -> Iterator[None]:
         self.robot.set_impedance(PINCH, None)
@@ -291,7 +321,8 @@ class ApplyFold(ScriptedPrimitive):
         force = float(self.robot.fingertip_force(PRESS)[2])
         self.robot.set_impedance(PRESS, None)
         here = self.robot.fingertip_pose(PRESS).position
-        yield from self.move({PRESS: here * [1, 1, 0] + up(travel)}, 40.0, settle_s=0.0)
+        yield from self.move({PRESS: here * [1, 1, 0] + up(travel)}, self.params.travel_speed_mm_s,
+                             settle_s=0.0)
         return force
 
     def _strokes(self, geometry: FoldGeometry) -> Iterator[None]:
