@@ -44,3 +44,19 @@ def load() -> Callable[[Path], TaskGraph]:
         return load_task(path, doubles.double_catalog(), overrides)
 
     return load_path
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--episodes", action="store_true",
+                     help="also run whole origami episodes (about 20 min of a core each)")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Whole origami episodes run only with ``--episodes`` (``.ci/run`` runs them after the
+    unit tests), so the unit-test suite stays within minutes."""
+    if config.getoption("--episodes"):
+        return
+    skip = pytest.mark.skip(reason="a whole origami episode: run with --episodes")
+    for item in items:
+        if "episode" in item.keywords:
+            item.add_marker(skip)
