@@ -22,9 +22,15 @@ def free_port() -> int:
 
 
 def start_batch(*args: str, env: dict[str, str] | None = None) -> subprocess.Popen[str]:
+    """A batch that Ctrl-C (SIGINT) interrupts, as in a terminal, even where the tests run in
+    the background of a shell without job control, which starts them with SIGINT ignored."""
     return subprocess.Popen([sys.executable, "-m", "paperhand.cli", "batch", *args],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            env=env)
+                            env=env, preexec_fn=_sigint_as_in_a_terminal)
+
+
+def _sigint_as_in_a_terminal() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def run_batch(*args: str, env: dict[str, str] | None = None,

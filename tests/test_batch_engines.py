@@ -110,10 +110,8 @@ def _workers(engine: str, batch_pid: int, request: pytest.FixtureRequest) -> lis
 def test_killed_worker_is_retried_and_an_interrupted_batch_resumes(engine, request, tmp_path):
     out = tmp_path / "batch"
     extra, env = _engine_args(engine, request)
-    # four trials of two sheets each, so the interrupt after the retried first one always
-    # finds later ones unfinished (three of one sheet each sometimes all finished first)
-    batch = start_batch("sheet-separation", "--set", "sheets=2", "--trials", "4",
-                        "--workers", "1", "--retries", "1", "--out", str(out), *extra, env=env)
+    batch = start_batch(*SEPARATION, "--trials", "3", "--workers", "1", "--retries", "1",
+                        "--out", str(out), *extra, env=env)
     try:
         victim = wait_for(lambda: _workers(engine, batch.pid, request), 120, "a trial worker")
         kill(victim[0])
@@ -132,16 +130,15 @@ def test_killed_worker_is_retried_and_an_interrupted_batch_resumes(engine, reque
     assert first[1]["seed"] == 1 and first[1]["status"] == "SUCCESS" and first[1]["attempt"] == 2
     assert (out / "trials" / "seed-1" / "result.json").is_file()
     assert not list((out / "trials").glob("*.staging"))
-    unfinished = [seed for seed in (2, 3, 4) if not (out / "trials" / f"seed-{seed}").exists()]
+    unfinished = [seed for seed in (2, 3) if not (out / "trials" / f"seed-{seed}").exists()]
     assert unfinished, "the interrupt came after every trial had finished"
 
     done = run_batch("--resume", str(out), "--workers", "2", *extra, env=env)
     assert done.returncode == 0, done.stdout + done.stderr
     final = rows(out)
     assert [r["seed"] for r in final if r["status"] == "SUCCESS"].count(1) == 1
-    assert {r["seed"] for r in final if r["status"] == "SUCCESS"} == {1, 2, 3, 4}
-    assert all((out / "trials" / f"seed-{seed}" / "result.json").is_file()
-               for seed in (1, 2, 3, 4))
+    assert {r["seed"] for r in final if r["status"] == "SUCCESS"} == {1, 2, 3}
+    assert all((out / "trials" / f"seed-{seed}" / "result.json").is_file() for seed in (1, 2, 3))
 
 
 @needs_ray
