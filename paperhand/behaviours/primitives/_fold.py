@@ -97,12 +97,7 @@ class FoldGeometry:
         """The outward normal of the sheet edge nearest ``position`` and the distance to it:
         the way out for a finger caught between two layers."""
         best: tuple[np.ndarray, float] = (-self.toward, np.inf)
-        centre = self.outline.mean(axis=0)
-        for a, b in zip(self.outline, np.roll(self.outline, -1, axis=0), strict=True):
-            edge = (b - a) / np.linalg.norm(b - a)
-            normal = np.array([edge[1], -edge[0]])
-            if normal @ (a - centre) < 0:
-                normal = -normal
+        for a, normal in self._outline_edges():
             distance = float((a - position[:2]) @ normal)
             if 0 <= distance < best[1]:
                 best = (normal, distance)
@@ -119,16 +114,19 @@ class FoldGeometry:
     def leaving_distance(self, position: np.ndarray, direction: np.ndarray) -> float:
         """How far ``position`` must go along the unit ``direction`` (table plane) to leave the
         sheet's outline (0 where it is outside already)."""
+        exits = [float((a - position[:2]) @ normal) / float(normal @ direction)
+                 for a, normal in self._outline_edges() if normal @ direction > 1e-9]
+        return max(0.0, min(exits, default=0.0))
+
+    def _outline_edges(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Each edge of the measured outline: a corner on it and its outward unit normal."""
         centre = self.outline.mean(axis=0)
-        exits = []
+        edges = []
         for a, b in zip(self.outline, np.roll(self.outline, -1, axis=0), strict=True):
             edge = (b - a) / np.linalg.norm(b - a)
             normal = np.array([edge[1], -edge[0]])
-            if normal @ (a - centre) < 0:
-                normal = -normal
-            if normal @ direction > 1e-9:
-                exits.append(float((a - position[:2]) @ normal) / float(normal @ direction))
-        return max(0.0, min(exits, default=0.0))
+            edges.append((a, normal if normal @ (a - centre) >= 0 else -normal))
+        return edges
 
     def point(self, toward_m: float, along_m: float, height_m: float) -> np.ndarray:
         p = self.mid + toward_m * self.toward + along_m * self.along
