@@ -4,6 +4,7 @@ and it needs no edge markers."""
 import numpy as np
 import py_trees
 import pytest
+from _card_stacks import STACK
 
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours import stack_laser, stack_vision
@@ -16,10 +17,8 @@ from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.primitives.feed import Feed, FeedParams
 from paperhand.behaviours.stack_laser import LaserGauge
 from paperhand.behaviours.stack_vision import StackCamera
-from paperhand.sheet import SheetSpec
 from paperhand.world.card_stack import CardStackParams, build
 
-STACK = SheetSpec(size_mm=(91, 55), kind="stack", count=20, thickness_mm=0.2, mass_g=1.5)
 GAUGE = LaserGauge(sheet_spacing_mm=0.2)
 
 

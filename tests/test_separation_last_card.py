@@ -9,20 +9,13 @@ import math
 import mujoco
 import numpy as np
 import py_trees
+from _card_stacks import STACK, TASK_PHYSICS
 
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours.context import RunContext
 from paperhand.behaviours.primitives.feed import Feed, FeedParams
-from paperhand.sheet import SheetSpec
 from paperhand.world.card_stack import CardStackParams, build
 
-STACK = SheetSpec(size_mm=(91, 55), kind="stack", count=20, thickness_mm=0.2, mass_g=1.5)
-TASK_PHYSICS = {
-    "timestep_s": 0.0005,
-    "card_contact_margin_mm": 0.2,
-    "impratio": 1,
-    "follower_force_n": 0.2,
-}
 PLATE = ("case_wall", "case_wall_below_slot", "case_wall_above_slot")
 FEED_TIP = ("feed_rubber", "feed_link")
 

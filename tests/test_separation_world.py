@@ -7,6 +7,7 @@ import mujoco
 import numpy as np
 import py_trees
 import pytest
+from _card_stacks import STACK
 
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours import stack_vision
@@ -15,10 +16,7 @@ from paperhand.behaviours.primitives.feed import Feed, FeedParams
 from paperhand.behaviours.primitives.return_ import Return, ReturnParams
 from paperhand.behaviours.stack_vision import StackCamera
 from paperhand.perception import marker_count
-from paperhand.sheet import SheetSpec
 from paperhand.world.card_stack import CardStackParams, build
-
-STACK = SheetSpec(size_mm=(91, 55), kind="stack", count=20, thickness_mm=0.2, mass_g=1.5)
 
 
 def _world(top):
