@@ -1,0 +1,131 @@
+"""Where a fold's presses land on the paper, against where the paper is bent.
+
+A crease forms only where a finger presses the triangles around a sharply bent edge
+(`CreaseRule`), so a press that lands a few centimetres of paper away from the fold's nose
+creases nothing, however hard it presses. This runs one episode of a fold task and, every
+``--every-s`` while the pressing finger (m1, the nail) pushes the sheet with at least
+``--min-force-n``, finds by ground truth where on the flat sheet it presses (force-weighted
+centroid of the triangles it touches, measured across the task's ideal fold line) and where the
+sharpest bend lies within one mesh spacing along the line from it. The report gives the share
+of pressing time spent within one mesh spacing of that bend, the median paper distance from
+press to bend, when edges creased, and the episode's ground-truth fold metrics.
+
+    python bench/fold_presses.py valley-fold --seed 1
+
+A task file works as well, so a variant of a primitive's parameters can be measured by writing
+it in YAML.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from itertools import pairwise
+
+import numpy as np
+import py_trees
+
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+from paperhand.behaviours.context import RunContext
+from paperhand.robots import dual_arm
+from paperhand.robots.interface_only import InterfaceOnly
+from paperhand.session import load
+from paperhand.tasks.compiler import compile_task
+from paperhand.world.catalog import worlds
+
+BANDS_MM = (0.0, 10.0, 30.0, 60.0, np.inf)
+"""Press-to-bend distance bands of the report (mm of flat paper; the first is one mesh spacing
+at the default 10 mm lattice)."""
+
+
+def _press(world, nail: int) -> tuple[float, np.ndarray | None]:
+    """The nail's total normal force on the sheet and where it presses (rest frame, m)."""
+    import mujoco  # after paperhand, which chooses the GL backend before MuJoCo loads
+
+    data, crease = world.data, world.crease
+    rest = world.rest_points[:, :2]
+    force, weights, centres = 0.0, [], []
+    wrench = np.zeros(6)
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        if nail not in contact.geom or world.flex_id not in contact.flex:
+            continue
+        mujoco.mj_contactForce(world.model, data, i, wrench)
+        force += float(wrench[0])
+        elem = contact.elem[0 if contact.flex[0] == world.flex_id else 1]
+        if elem >= 0:
+            weights.append(float(wrench[0]))
+            centres.append(rest[crease.elements[elem]].mean(axis=0))
+    if not centres or sum(weights) <= 0:
+        return force, None
+    return force, np.average(np.array(centres), axis=0, weights=weights)
+
+
+def run(
+    task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None
+) -> dict[str, object]:
+    graph = load(task, {})
+    world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
+    tree = compile_task(graph)
+    robot = world.robot
+    tree.setup(context=RunContext(robot=InterfaceOnly(robot), sheet=graph.sheet,
+                                  rng=np.random.default_rng(seed)))
+    nail = world.model.geom(dual_arm.tip_geom("m1")).id
+    line = world._fold_line()
+    along_unit = np.array([-line.normal[1], line.normal[0]])
+    crease = world.crease
+    middles = world.rest_points[crease.edges[crease.interior]][:, :, :2].mean(axis=1)
+    across_edges = (middles - line.mid) @ line.normal
+    along_edges = (middles - line.mid) @ along_unit
+    spacing = world.params.mesh_spacing_mm / 1000.0
+    gaps, creased, next_sample = [], [], 0.0
+    while robot.time_s < min(graph.timeout_s, sim_s or graph.timeout_s):
+        tree.tick()
+        if tree.root.status != py_trees.common.Status.RUNNING:
+            break
+        robot.advance()
+        if len(crease.state.creased_at) != (creased[-1][1] if creased else 0):
+            creased.append((round(robot.time_s, 2), len(crease.state.creased_at)))
+        if robot.time_s < next_sample:
+            continue
+        next_sample = robot.time_s + every_s
+        force, at = _press(world, nail)
+        if force < min_force_n or at is None:
+            continue
+        angles = crease.fold_angles_deg(world.data)
+        band = np.abs(along_edges - (at - line.mid) @ along_unit) < spacing
+        if not band.any():
+            continue
+        sharpest = np.flatnonzero(band)[np.argmax(angles[band])]
+        gaps.append(abs(float((at - line.mid) @ line.normal - across_edges[sharpest])))
+    metrics = world.metrics()
+    world.close()
+    gaps_mm = np.array(gaps) * 1000.0
+    return {
+        "task": task, "seed": seed, "status": tree.root.status.value,
+        "sim_s": round(robot.time_s, 2),
+        "press_s": round(len(gaps) * every_s, 2),
+        "press_s_by_distance_to_bend_mm": {
+            f"{low:g}-{high:g}": round(float(np.sum((gaps_mm >= low) & (gaps_mm < high)))
+                                       * every_s, 2)
+            for low, high in pairwise(BANDS_MM)
+        },
+        "creased_edges_over_time": creased,
+        **{k: metrics[k] for k in ("corner_error_mm", "corner_error_3d_mm", "creased_edges",
+                                    "crease_span_fraction", "sheet_drift_mm")},
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("task", nargs="?", default="valley-fold")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--every-s", type=float, default=0.02)
+    parser.add_argument("--min-force-n", type=float, default=0.5)
+    parser.add_argument("--sim-s", type=float, help="stop after this much simulated time")
+    args = parser.parse_args()
+    print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s)))
+
+
+if __name__ == "__main__":
+    main()
