@@ -29,8 +29,9 @@ import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours.context import RunContext
 from paperhand.robots import dual_arm
 from paperhand.robots.interface_only import InterfaceOnly
-from paperhand.session import load
+from paperhand.session import load, truth_success
 from paperhand.tasks.compiler import compile_task
+from paperhand.tasks.runner import _failure_reason
 from paperhand.world.catalog import worlds
 
 BANDS_MM = (0.0, 10.0, 30.0, 60.0, np.inf)
@@ -98,11 +99,13 @@ def run(
             continue
         sharpest = np.flatnonzero(band)[np.argmax(angles[band])]
         gaps.append(abs(float((at - line.mid) @ line.normal - across_edges[sharpest])))
-    metrics = world.metrics()
+    metrics = {"success": truth_success(world, graph.success), **world.metrics()}
     world.close()
     gaps_mm = np.array(gaps) * 1000.0
     return {
         "task": task, "seed": seed, "status": tree.root.status.value,
+        "reason": _failure_reason(tree) if tree.root.status == py_trees.common.Status.FAILURE
+        else "",
         "sim_s": round(robot.time_s, 2),
         "press_s": round(len(gaps) * every_s, 2),
         "press_s_by_distance_to_bend_mm": {
@@ -111,7 +114,7 @@ def run(
             for low, high in pairwise(BANDS_MM)
         },
         "creased_edges_over_time": creased,
-        **{k: metrics[k] for k in ("corner_error_mm", "corner_error_3d_mm", "creased_edges",
+        **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
                                     "crease_span_fraction", "sheet_drift_mm")},
     }
 
