@@ -6,9 +6,11 @@ creases nothing, however hard it presses. This runs one episode of a fold task a
 ``--every-s`` while the pressing finger (m1, the nail) pushes the sheet with at least
 ``--min-force-n``, finds by ground truth where on the flat sheet it presses (force-weighted
 centroid of the triangles it touches, measured across the task's ideal fold line) and where the
-sharpest bend lies within one mesh spacing along the line from it. The report gives the share
-of pressing time spent within one mesh spacing of that bend, the median paper distance from
-press to bend, when edges creased, and the episode's ground-truth fold metrics.
+sharpest bend lies within one mesh spacing along the line from it. The report gives the
+pressing time by the paper's distance from press to bend (within one mesh spacing, where the
+crease rule can act, and farther bands; the nail's first hold by the pinch lies far from the
+line by design), when edges creased, the run's failure reason, and ground truth's verdict and
+fold metrics.
 
     python bench/fold_presses.py valley-fold --seed 1
 
@@ -40,26 +42,15 @@ at the default 10 mm lattice)."""
 
 
 def _press(world, nail: int) -> tuple[float, np.ndarray | None]:
-    """The nail's total normal force on the sheet and where it presses (rest frame, m)."""
-    import mujoco  # after paperhand, which chooses the GL backend before MuJoCo loads
-
-    data, crease = world.data, world.crease
-    rest = world.rest_points[:, :2]
-    force, weights, centres = 0.0, [], []
-    wrench = np.zeros(6)
-    for i in range(data.ncon):
-        contact = data.contact[i]
-        if nail not in contact.geom or world.flex_id not in contact.flex:
-            continue
-        mujoco.mj_contactForce(world.model, data, i, wrench)
-        force += float(wrench[0])
-        elem = contact.elem[0 if contact.flex[0] == world.flex_id else 1]
-        if elem >= 0:
-            weights.append(float(wrench[0]))
-            centres.append(rest[crease.elements[elem]].mean(axis=0))
-    if not centres or sum(weights) <= 0:
+    """The nail's normal force on the sheet's triangles and where it presses them (rest frame,
+    m: the force-weighted centroid of the triangles it touches)."""
+    crease = world.crease
+    presses = crease.finger_presses(world.data, np.array([nail]))
+    force = float(presses.sum())
+    if force <= 0:
         return force, None
-    return force, np.average(np.array(centres), axis=0, weights=weights)
+    centres = world.rest_points[crease.elements][:, :, :2].mean(axis=1)
+    return force, presses @ centres / force
 
 
 def run(
@@ -91,7 +82,7 @@ def run(
             continue
         next_sample = robot.time_s + every_s
         force, at = _press(world, nail)
-        if force < min_force_n or at is None:
+        if at is None or force < min_force_n:
             continue
         angles = crease.fold_angles_deg(world.data)
         band = np.abs(along_edges - (at - line.mid) @ along_unit) < spacing

@@ -87,11 +87,12 @@ class CreaseModel:
         n = np.cross(x[t[:, 1]] - x[t[:, 0]], x[t[:, 2]] - x[t[:, 0]])
         return n / np.linalg.norm(n, axis=1, keepdims=True)
 
-    def finger_presses(self, data: mujoco.MjData) -> np.ndarray:
-        """Normal force of finger contacts on each element (triangle) of this flex (N)."""
+    def finger_presses(self, data: mujoco.MjData, geoms: np.ndarray | None = None) -> np.ndarray:
+        """Normal force of finger contacts (of ``geoms`` if given, else of every finger) on
+        each element (triangle) of this flex (N)."""
         presses = np.zeros(self.model.flex_elemnum[self.flex_id])
-        geoms = data.contact.geom[: data.ncon]
-        fingers = np.isin(geoms, self._finger_ids).any(axis=1)
+        pressing = self._finger_ids if geoms is None else geoms
+        fingers = np.isin(data.contact.geom[: data.ncon], pressing).any(axis=1)
         flex = data.contact.flex[: data.ncon]
         elems = data.contact.elem[: data.ncon]
         for i in np.flatnonzero(fingers & (flex == self.flex_id).any(axis=1)):
