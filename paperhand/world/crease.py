@@ -13,9 +13,14 @@ crosses the mesh, a zigzag of edges shares it, none of them bent as far as the f
 
 A force on a triangle goes into its vertices, so those contacts press the edge's own vertices;
 the rule follows the mesh at any resolution, where a fixed distance to the edge would ask for
-more precision than the mesh bends with. A creased edge loses its bending stiffness for good,
-as the origami paper's Bullet model removes the bending springs along a fold line. Nothing
-outside the world can ask for a crease.
+more precision than the mesh bends with.
+
+A creased edge keeps the angle it was pressed to, with the paper's own stiffness about it
+(:mod:`paperhand.world.crease_set`): real paper keeps the set of its crease. While it is
+pressed again, sharper than its set by ``sharpen_deg``, the set follows; a press never opens
+it. (A crease that only lost its stiffness, as the origami paper's Bullet model removes the
+bending springs along a fold line, is a free hinge: the few uncreased edges by its ends then
+spring the whole flap open.) Nothing outside the world can ask for a crease.
 """
 
 from __future__ import annotations
@@ -25,6 +30,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from paperhand.world.crease_set import COEFFICIENTS, set_coefficients
+
 
 @dataclass(frozen=True)
 class CreaseRule:
@@ -32,14 +39,16 @@ class CreaseRule:
     force_n: float = 1.0
     hold_s: float = 0.05
     period_steps: int = 5
+    sharpen_deg: float = 2.0
 
 
 @dataclass
 class CreaseState:
-    """Which edges creased, and when; which are bent and pressed now, since when (s of
-    simulated time)."""
+    """Which edges creased, and when; the angle each is set to (degrees); which are bent and
+    pressed now, since when (s of simulated time)."""
 
     creased_at: dict[int, float] = field(default_factory=dict)
+    set_deg: dict[int, float] = field(default_factory=dict)
     pressed_since: dict[int, float] = field(default_factory=dict)
 
 
@@ -62,10 +71,17 @@ class CreaseModel:
         self.elements = _elements(model, flex_id)
         self.around = _elements_around_edges(model, flex_id, self.edges)
         self.vert_start = model.flex_vertadr[flex_id]
-        self.per_edge = model.flex_bending.size // model.flex_edge.shape[0]
-        self.bend_start = start * self.per_edge
+        self.per_edge = COEFFICIENTS
+        self.bend_start = model.flex_bendingadr[flex_id]
+        self.flat_bending = self._bending().copy()
         self._step = 0
         self._force = np.zeros(6)
+
+    def _bending(self) -> np.ndarray:
+        """(edges, 17) view of this flex's bending coefficients in the model."""
+        count = len(self.edges) * COEFFICIENTS
+        block = self.model.flex_bending[self.bend_start : self.bend_start + count]
+        return block.reshape(len(self.edges), COEFFICIENTS)
 
     def fold_angles_deg(self, data: mujoco.MjData) -> np.ndarray:
         """Fold angle of every interior edge (degrees, 0 = flat)."""
@@ -109,14 +125,19 @@ class CreaseModel:
             return []
         presses = self.finger_presses(data)
         pressed: set[int] = set()
+        angle_deg = np.zeros(len(self.edges))
         if presses.sum() >= self.rule.force_n:
-            bent = self.interior[self.fold_angles_deg(data) > self.rule.angle_deg / 3]
+            angle_deg[self.interior] = self.fold_angles_deg(data)
+            bent = np.flatnonzero(angle_deg > self.rule.angle_deg / 3)
             pressed_bent = [int(e) for e in bent
                             if presses[self.around[e]].sum() >= self.rule.force_n]
             if pressed_bent:
                 normals = self._normals(data)
                 pressed = {e for e in pressed_bent
                            if _largest_angle_deg(normals[self.around[e]]) > self.rule.angle_deg}
+        for edge in pressed & set(self.state.creased_at):
+            if angle_deg[edge] > self.state.set_deg[edge] + self.rule.sharpen_deg:
+                self._set(data, edge, float(angle_deg[edge]))
         now = float(data.time)
         since = self.state.pressed_since
         for edge in set(since) - pressed:
@@ -126,10 +147,16 @@ class CreaseModel:
             since.setdefault(edge, now)
             if now - since[edge] >= self.rule.hold_s - 1e-9:
                 self.state.creased_at[edge] = now
-                first = self.bend_start + edge * self.per_edge
-                self.model.flex_bending[first : first + self.per_edge] = 0.0
+                self._set(data, edge, float(angle_deg[edge]))
                 new.append(edge)
         return new
+
+    def _set(self, data: mujoco.MjData, edge: int, angle_deg: float) -> None:
+        """Give ``edge`` the rest angle it has now."""
+        x = data.flexvert_xpos[self.vert_start :]
+        corners = x[[*self.edges[edge], *self.flaps[edge]]]
+        self._bending()[edge] = set_coefficients(self.flat_bending[edge], corners)
+        self.state.set_deg[edge] = angle_deg
 
     def creased_edges(self) -> list[int]:
         return sorted(self.state.creased_at)
