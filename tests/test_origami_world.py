@@ -1,8 +1,12 @@
 """The origami table: registered, randomised by seed, and its camera locates the markers."""
 
+import cv2
 import numpy as np
 
 from paperhand.perception.corners import CornerTracker
+from paperhand.perception.fold_edge import PAPER_MIN_GREY
+from paperhand.perception.fold_model import project
+from paperhand.perception.surface import surface_heights
 from paperhand.sheet import SheetSpec
 from paperhand.world.catalog import worlds
 from paperhand.world.origami import OrigamiParams, build
@@ -51,3 +55,25 @@ def test_a_frame_is_the_same_whoever_else_looks():
             world.close()
     assert np.array_equal(frames[0].rgb, frames[1].rgb)
     assert np.array_equal(frames[0].depth, frames[1].depth)
+
+
+def test_the_table_never_looks_like_paper():
+    """Outside the sheet, the table reads darker than the grey at which the camera takes a pixel
+    for paper (a specular highlight under the light once read as paper around the sheet)."""
+    world = build(OrigamiParams(fold=("C", "A")), SheetSpec.square(), seed=3)
+    try:
+        frame = world.robot.camera_frame("overhead")
+        grey = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
+        x = world.data.flexvert_xpos[world.vert0:]
+        rest = world.rest_points[:, :2]
+        corners = [int(np.argmin(np.linalg.norm(rest - p, axis=1)))
+                   for p in ([0, 0], [0.15, 0], [0.15, 0.15], [0, 0.15])]
+        outline = np.round(project(frame.intrinsics, x[corners])).astype(np.int32)
+        sheet = cv2.dilate(cv2.fillPoly(np.zeros(grey.shape, np.uint8), [outline], 1),
+                           np.ones((7, 7), np.uint8))
+        table = (sheet == 0) & (surface_heights(frame) < 0.002)
+        assert table.sum() > grey.size / 2
+        assert grey[table].max() < PAPER_MIN_GREY - 30
+        assert np.median(grey[sheet > 0]) > PAPER_MIN_GREY + 30
+    finally:
+        world.close()

@@ -35,6 +35,10 @@ TABLE_HALF_M = 0.35
 LAYER_CHECK_STEPS = 10
 """Ground truth checks the layers' order every this many physics steps (10 ms)."""
 CAMERA = "overhead"
+TABLE_MATERIAL = '<material name="table" rgba="0.25 0.27 0.3 1" specular="0" shininess="0"/>'
+"""A matte dark mat, as under a real origami robot: with MuJoCo's default specular the light
+above the camera left a highlight on the table as bright as paper, and the camera saw the
+sheet's outline reach into it."""
 
 
 class OrigamiParams(Params):
@@ -249,11 +253,11 @@ def _scene_xml(
     <flag refsafe="disable"/></option>
   <visual><global offwidth="{max(w, 640)}" offheight="{max(h, 480)}"/>
     <quality shadowsize="0" offsamples="0"/></visual>
-  <asset>{sheet_assets(sheet)}</asset>
+  <asset>{sheet_assets(sheet)}{TABLE_MATERIAL}</asset>
   <worldbody>
     <light pos="0 0 1.2" dir="0 0 -1" castshadow="false" diffuse="0.8 0.8 0.8"/>
     <geom name="table" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01" pos="0 0 0"
-      rgba="0.25 0.27 0.3 1" friction="{table_mu}" priority="1" contype="2" conaffinity="2"
+      material="table" friction="{table_mu}" priority="1" contype="2" conaffinity="2"
       solimp="{dual_arm.CONTACT_SOLIMP}" solref="{dual_arm.CONTACT_SOLREF}"/>
     <geom name="finger_stop" type="plane" size="{TABLE_HALF_M} {TABLE_HALF_M} 0.01"
       pos="0 0 {-params.finger_stop_mm / 1000.0}" group="3" rgba="0 0 0 0" friction="{table_mu}"
