@@ -8,21 +8,25 @@ creases nothing, however hard it presses. This runs one episode of a fold task a
 centroid of the triangles it touches, measured across the task's ideal fold line) and where the
 sharpest bend lies within one mesh spacing along the line from it. The report gives the
 pressing time by the paper's distance from press to bend (within one mesh spacing, where the
-crease rule can act, and farther bands; the nail's first hold by the pinch lies far from the
+crease rule can act, and farther bands; also per phase of the running behaviour, with the edges
+each phase creased; the nail's first hold by the pinch lies far from the
 line by design), when edges creased, the run's failure reason, and ground truth's verdict and
 fold metrics.
 
     python bench/fold_presses.py valley-fold --seed 1
 
 A task file works as well, so a variant of a primitive's parameters can be measured by writing
-it in YAML.
+it in YAML. ``--memory PATH`` pickles what the behaviours remember at the end (the corner
+tracker with the frames the success check judged), to study the judge on them.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import pickle
 from itertools import pairwise
+from pathlib import Path
 
 import numpy as np
 import py_trees
@@ -54,14 +58,16 @@ def _press(world, nail: int) -> tuple[float, np.ndarray | None]:
 
 
 def run(
-    task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None
+    task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
+    memory_out: Path | None = None,
 ) -> dict[str, object]:
     graph = load(task, {})
     world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
     tree = compile_task(graph)
     robot = world.robot
-    tree.setup(context=RunContext(robot=InterfaceOnly(robot), sheet=graph.sheet,
-                                  rng=np.random.default_rng(seed)))
+    context = RunContext(robot=InterfaceOnly(robot), sheet=graph.sheet,
+                         rng=np.random.default_rng(seed))
+    tree.setup(context=context)
     nail = world.model.geom(dual_arm.tip_geom("m1")).id
     line = world._fold_line()
     along_unit = np.array([-line.normal[1], line.normal[0]])
@@ -71,12 +77,17 @@ def run(
     along_edges = (middles - line.mid) @ along_unit
     spacing = world.params.mesh_spacing_mm / 1000.0
     gaps, creased, next_sample = [], [], 0.0
+    phases: dict[str, dict[str, float]] = {}
     while robot.time_s < min(graph.timeout_s, sim_s or graph.timeout_s):
         tree.tick()
         if tree.root.status != py_trees.common.Status.RUNNING:
             break
         robot.advance()
+        tip = tree.tip()
+        phase = phases.setdefault(f"{tip.name}: {tip.feedback_message}" if tip else "",
+                                  {"press_s": 0.0, "near_bend_s": 0.0, "creased": 0})
         if len(crease.state.creased_at) != (creased[-1][1] if creased else 0):
+            phase["creased"] += len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
             creased.append((round(robot.time_s, 2), len(crease.state.creased_at)))
         if robot.time_s < next_sample:
             continue
@@ -90,7 +101,11 @@ def run(
             continue
         sharpest = np.flatnonzero(band)[np.argmax(angles[band])]
         gaps.append(abs(float((at - line.mid) @ line.normal - across_edges[sharpest])))
+        phase["press_s"] += every_s
+        phase["near_bend_s"] += every_s * (gaps[-1] < BANDS_MM[1] / 1000.0)
     metrics = {"success": truth_success(world, graph.success), **world.metrics()}
+    if memory_out is not None:
+        memory_out.write_bytes(pickle.dumps(context.memory))
     world.close()
     gaps_mm = np.array(gaps) * 1000.0
     return {
@@ -105,6 +120,8 @@ def run(
             for low, high in pairwise(BANDS_MM)
         },
         "creased_edges_over_time": creased,
+        "by_phase": {name: {k: round(v, 2) for k, v in found.items()}
+                     for name, found in phases.items() if found["press_s"] or found["creased"]},
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
                                     "crease_span_fraction", "sheet_drift_mm")},
     }
@@ -117,8 +134,11 @@ def main() -> None:
     parser.add_argument("--every-s", type=float, default=0.02)
     parser.add_argument("--min-force-n", type=float, default=0.5)
     parser.add_argument("--sim-s", type=float, help="stop after this much simulated time")
+    parser.add_argument("--memory", type=Path, help="pickle what the behaviours remember at "
+                        "the end (the corner tracker and its frames) here")
     args = parser.parse_args()
-    print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s)))
+    print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s,
+                         args.memory)))
 
 
 if __name__ == "__main__":
