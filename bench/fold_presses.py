@@ -9,7 +9,7 @@ centroid of the triangles it touches, measured across the task's ideal fold line
 sharpest bend lies within one mesh spacing along the line from it. The report gives the
 pressing time by the paper's distance from press to bend (within one mesh spacing, where the
 crease rule can act, and farther bands; also per phase of the running behaviour, with the edges
-each phase creased; the nail's first hold by the pinch lies far from the
+each phase creased; the creased edges' set and final fold angles; the nail's first hold by the pinch lies far from the
 line by design), when edges creased, the run's failure reason, and ground truth's verdict and
 fold metrics.
 
@@ -104,6 +104,9 @@ def run(
         phase["press_s"] += every_s
         phase["near_bend_s"] += every_s * (gaps[-1] < BANDS_MM[1] / 1000.0)
     metrics = {"success": truth_success(world, graph.success), **world.metrics()}
+    final_deg = dict(zip(crease.interior.tolist(), crease.fold_angles_deg(world.data), strict=True))
+    set_deg = np.array(list(crease.state.set_deg.values()))
+    now_deg = np.array([final_deg[e] for e in crease.state.set_deg])
     if memory_out is not None:
         memory_out.write_bytes(pickle.dumps(context.memory))
     world.close()
@@ -120,6 +123,10 @@ def run(
             for low, high in pairwise(BANDS_MM)
         },
         "creased_edges_over_time": creased,
+        "creased_set_deg_quartiles": np.percentile(set_deg, [0, 25, 50, 75, 100]).round(1).tolist()
+        if set_deg.size else [],
+        "creased_final_deg_quartiles": np.percentile(now_deg, [0, 25, 50, 75, 100]).round(1).tolist()
+        if now_deg.size else [],
         "by_phase": {name: {k: round(v, 2) for k, v in found.items()}
                      for name, found in phases.items() if found["press_s"] or found["creased"]},
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
