@@ -105,7 +105,7 @@ def _press_and_lift(model: mujoco.MjModel, data: mujoco.MjData, crease: CreaseMo
         crease.after_step(data)
     assert set(crease.creased_edges()) >= _midline_edges(crease)
     if free_hinge:
-        crease._bending()[crease.creased_edges()] = 0.0
+        crease.bending()[crease.creased_edges()] = 0.0
     tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "tip")
     model.geom_contype[tip] = model.geom_conaffinity[tip] = 0
 
@@ -165,12 +165,12 @@ def test_a_set_is_the_least_bending_energy_at_its_angle(set_deg):
         force = data.qfrc_spring[model.body_dofadr[far] :][:3]
         return float(force @ direction[3] / np.linalg.norm(direction[3]))
 
-    crease._bending()[edge] = flat
+    crease.bending()[edge] = flat
     push_from_flat = torque(10.0)
     assert push_from_flat < 0
     at_set = place(set_deg)
     assert fold_angle(at_set) == pytest.approx(np.radians(set_deg), abs=1e-6)
-    crease._bending()[edge] = set_coefficients(flat, at_set)
+    crease.bending()[edge] = set_coefficients(flat, at_set)
     assert abs(torque(set_deg)) < 1e-6 * abs(push_from_flat)
     assert torque(set_deg - 10) == pytest.approx(-push_from_flat, rel=0.01)
     if set_deg + 10 < 180:

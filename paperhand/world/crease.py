@@ -73,11 +73,11 @@ class CreaseModel:
         self.vert_start = model.flex_vertadr[flex_id]
         self.per_edge = COEFFICIENTS
         self.bend_start = model.flex_bendingadr[flex_id]
-        self.flat_bending = self._bending().copy()
+        self.flat_bending = self.bending().copy()
         self._step = 0
         self._force = np.zeros(6)
 
-    def _bending(self) -> np.ndarray:
+    def bending(self) -> np.ndarray:
         """(edges, 17) view of this flex's bending coefficients in the model."""
         count = len(self.edges) * COEFFICIENTS
         block = self.model.flex_bending[self.bend_start : self.bend_start + count]
@@ -155,7 +155,7 @@ class CreaseModel:
         """Give ``edge`` the rest angle it has now."""
         x = data.flexvert_xpos[self.vert_start :]
         corners = x[[*self.edges[edge], *self.flaps[edge]]]
-        self._bending()[edge] = set_coefficients(self.flat_bending[edge], corners)
+        self.bending()[edge] = set_coefficients(self.flat_bending[edge], corners)
         self.state.set_deg[edge] = angle_deg
 
     def creased_edges(self) -> list[int]:
