@@ -7,7 +7,7 @@ import pytest
 from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease import CreaseModel, CreaseRule
-from paperhand.world.crease_set import fold_angle, set_coefficients
+from paperhand.world.crease_set import fold_angle_deg, set_coefficients
 from paperhand.world.paper_sheet import sheet_assets, sheet_body
 from paperhand.world.sheet_mesh import lattice
 
@@ -131,7 +131,6 @@ def test_a_crease_keeps_its_set_against_a_lift(free_hinge):
         assert lifted_mm < 8, "the set holds the flap within about ten degrees of folded flat"
 
 
-
 @pytest.mark.parametrize("set_deg", [40.0, 100.0, 150.0, 179.0])
 def test_a_set_is_the_least_bending_energy_at_its_angle(set_deg):
     """MuJoCo's own bending force on an edge whose coefficients are set at ``set_deg``: none at
@@ -169,7 +168,7 @@ def test_a_set_is_the_least_bending_energy_at_its_angle(set_deg):
     push_from_flat = torque(10.0)
     assert push_from_flat < 0
     at_set = place(set_deg)
-    assert fold_angle(at_set) == pytest.approx(np.radians(set_deg), abs=1e-6)
+    assert fold_angle_deg(at_set) == pytest.approx(set_deg, abs=1e-4)
     crease.bending()[edge] = set_coefficients(flat, at_set)
     assert abs(torque(set_deg)) < 1e-6 * abs(push_from_flat)
     assert torque(set_deg - 10) == pytest.approx(-push_from_flat, rel=0.01)

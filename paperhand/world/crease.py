@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from paperhand.world.crease_set import COEFFICIENTS, set_coefficients
+from paperhand.world.crease_set import COEFFICIENTS, fold_angle_deg, set_coefficients
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,8 @@ class CreaseModel:
         self.elements = _elements(model, flex_id)
         self.around = _elements_around_edges(model, flex_id, self.edges)
         self.vert_start = model.flex_vertadr[flex_id]
-        self.per_edge = COEFFICIENTS
+        # each edge's four vertices: its ends, then each flap's far vertex (-1 on the boundary)
+        self._corners = np.hstack([self.edges, self.flaps])
         self.bend_start = model.flex_bendingadr[flex_id]
         self.flat_bending = self.bending().copy()
         self._step = 0
@@ -86,15 +87,7 @@ class CreaseModel:
     def fold_angles_deg(self, data: mujoco.MjData) -> np.ndarray:
         """Fold angle of every interior edge (degrees, 0 = flat)."""
         x = data.flexvert_xpos[self.vert_start :]
-        e = self.edges[self.interior]
-        f = self.flaps[self.interior]
-        a, b, c, d = x[e[:, 0]], x[e[:, 1]], x[f[:, 0]], x[f[:, 1]]
-        axis = b - a
-        axis /= np.linalg.norm(axis, axis=1, keepdims=True)
-        u = (c - a) - np.sum((c - a) * axis, axis=1, keepdims=True) * axis
-        v = (d - a) - np.sum((d - a) * axis, axis=1, keepdims=True) * axis
-        cos = np.sum(u * v, axis=1) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
-        return 180.0 - np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+        return fold_angle_deg(x[self._corners[self.interior]])
 
     def _normals(self, data: mujoco.MjData) -> np.ndarray:
         """Unit normal of every element (triangle) of this flex."""
@@ -153,8 +146,7 @@ class CreaseModel:
 
     def _set(self, data: mujoco.MjData, edge: int, angle_deg: float) -> None:
         """Give ``edge`` the rest angle it has now."""
-        x = data.flexvert_xpos[self.vert_start :]
-        corners = x[[*self.edges[edge], *self.flaps[edge]]]
+        corners = data.flexvert_xpos[self.vert_start :][self._corners[edge]]
         self.bending()[edge] = set_coefficients(self.flat_bending[edge], corners)
         self.state.set_deg[edge] = angle_deg
 

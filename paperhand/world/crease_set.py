@@ -24,21 +24,21 @@ COEFFICIENTS = 17
 """Per edge in ``mjModel.flex_bending``: the 4×4 operator, row-major, then ``b16``."""
 
 
-def fold_angle(x: np.ndarray) -> float:
-    """Fold angle (radians, 0 flat, π folded flat) of an edge's four vertices ``x`` (4×3):
-    the edge's two ends, then the far vertex of each flap."""
+def fold_angle_deg(x: np.ndarray) -> np.ndarray:
+    """Fold angle (degrees, 0 flat, 180 folded flat) of edges given by their four vertices
+    ``x`` (…×4×3): the edge's two ends, then the far vertex of each flap."""
     _, u, w = _frame(x)
-    cos_open = float(u @ w) / float(np.linalg.norm(u) * np.linalg.norm(w))
-    return float(np.pi - np.arccos(np.clip(cos_open, -1.0, 1.0)))
+    cos = np.sum(u * w, axis=-1) / (np.linalg.norm(u, axis=-1) * np.linalg.norm(w, axis=-1))
+    return 180.0 - np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
 def set_coefficients(flat: np.ndarray, x: np.ndarray) -> np.ndarray:
     """The 17 bending coefficients that keep the fold angle of ``x`` (4×3, as
-    :func:`fold_angle`), from ``flat``: the edge's coefficients on the flat sheet."""
+    :func:`fold_angle_deg`), from ``flat``: the edge's coefficients on the flat sheet."""
     b_flat = flat[:16].reshape(4, 4)
     axis, u, w = _frame(x)
     h2, h3 = float(np.linalg.norm(u)), float(np.linalg.norm(w))
-    theta = fold_angle(x)
+    theta = float(np.radians(fold_angle_deg(x)))
     folded = x.copy()
     folded[3] = x[0] + axis * float((x[3] - x[0]) @ axis) + u / h2 * h3
     _, _, vt = np.linalg.svd(np.vstack([np.ones(4), folded.T]))
@@ -52,8 +52,10 @@ def set_coefficients(flat: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def _frame(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The edge's unit axis and each flap vertex's offset perpendicular to it."""
-    axis = (x[1] - x[0]) / np.linalg.norm(x[1] - x[0])
-    u = (x[2] - x[0]) - axis * float((x[2] - x[0]) @ axis)
-    w = (x[3] - x[0]) - axis * float((x[3] - x[0]) @ axis)
+    """The edge's unit axis and each flap vertex's offset perpendicular to it (…×3 each)."""
+    a = x[..., 0, :]
+    axis = x[..., 1, :] - a
+    axis = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
+    u = (x[..., 2, :] - a) - np.sum((x[..., 2, :] - a) * axis, axis=-1, keepdims=True) * axis
+    w = (x[..., 3, :] - a) - np.sum((x[..., 3, :] - a) * axis, axis=-1, keepdims=True) * axis
     return axis, u, w
