@@ -8,10 +8,10 @@ creases nothing, however hard it presses. This runs one episode of a fold task a
 centroid of the triangles it touches, measured across the task's ideal fold line) and where the
 sharpest bend lies within one mesh spacing along the line from it. The report gives the
 pressing time by the paper's distance from press to bend (within one mesh spacing, where the
-crease rule can act, and farther bands; also per phase of the running behaviour, with the edges
-each phase creased; the creased edges' set and final fold angles; the nail's first hold by the pinch lies far from the
-line by design), when edges creased, the run's failure reason, and ground truth's verdict and
-fold metrics.
+crease rule can act, and farther bands; the nail's first hold by the pinch lies far from the
+line by design), also per phase of the running behaviour with the edges each phase creased;
+when edges creased and the creased edges' set and final fold angles; the run's failure
+reason; and ground truth's verdict and fold metrics.
 
     python bench/fold_presses.py valley-fold --seed 1
 
@@ -86,8 +86,9 @@ def run(
         tip = tree.tip()
         phase = phases.setdefault(f"{tip.name}: {tip.feedback_message}" if tip else "",
                                   {"press_s": 0.0, "near_bend_s": 0.0, "creased": 0})
-        if len(crease.state.creased_at) != (creased[-1][1] if creased else 0):
-            phase["creased"] += len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
+        newly = len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
+        if newly:
+            phase["creased"] += newly
             creased.append((round(robot.time_s, 2), len(crease.state.creased_at)))
         if robot.time_s < next_sample:
             continue
@@ -104,9 +105,10 @@ def run(
         phase["press_s"] += every_s
         phase["near_bend_s"] += every_s * (gaps[-1] < BANDS_MM[1] / 1000.0)
     metrics = {"success": truth_success(world, graph.success), **world.metrics()}
-    final_deg = dict(zip(crease.interior.tolist(), crease.fold_angles_deg(world.data), strict=True))
+    final_deg = np.zeros(len(crease.edges))
+    final_deg[crease.interior] = crease.fold_angles_deg(world.data)
     set_deg = np.array(list(crease.state.set_deg.values()))
-    now_deg = np.array([final_deg[e] for e in crease.state.set_deg])
+    now_deg = final_deg[list(crease.state.set_deg)]
     if memory_out is not None:
         memory_out.write_bytes(pickle.dumps(context.memory))
     world.close()

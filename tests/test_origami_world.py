@@ -64,11 +64,8 @@ def test_the_table_never_looks_like_paper():
     try:
         frame = world.robot.camera_frame("overhead")
         grey = cv2.cvtColor(frame.rgb, cv2.COLOR_RGB2GRAY)
-        x = world.data.flexvert_xpos[world.vert0:]
-        rest = world.rest_points[:, :2]
-        corners = [int(np.argmin(np.linalg.norm(rest - p, axis=1)))
-                   for p in ([0, 0], [0.15, 0], [0.15, 0.15], [0, 0.15])]
-        outline = np.round(project(frame.intrinsics, x[corners])).astype(np.int32)
+        corners = np.array([world.point_position(p) for p in "ABCD"])
+        outline = np.round(project(frame.intrinsics, corners)).astype(np.int32)
         sheet = cv2.dilate(cv2.fillPoly(np.zeros(grey.shape, np.uint8), [outline], 1),
                            np.ones((7, 7), np.uint8))
         table = (sheet == 0) & (surface_heights(frame) < 0.002)
