@@ -1,0 +1,191 @@
+"""How flat a plate can press a diagonal fold, by the sheet's mesh.
+
+A sheet of the origami world's paper (15 cm, `PaperMaterial`, the world's stiff contacts) lies
+on a table. Its corner C is carried over onto A along the arc of a fold about the B-D diagonal
+(a `connect` equality to a mocap body, as the pinch holds a corner; A is held the same way), and
+lowered onto A, so the fold is exactly the one the valley fold makes. A plate (a box that slides
+only up and down, 240 × 90 mm, laid along the diagonal) then comes down on the fold from above
+and presses it with its weight, C still held on A, and the plate's height says how flat the
+two layers and their nose were pressed: two flat layers put its underside 0.8 mm up.
+
+    python bench/fold_flatness.py [--meshes grid lattice cut] [--plate-n 2.9] [--spacing-mm 10]
+
+Meshes:
+- ``grid``: square cells each split along their B-D diagonal, so the fold line and every line
+  parallel to it lie on mesh edges (the mesh "built for the fold");
+- ``grid-across``: the same cells split along their A-C diagonal, across the fold: mesh lines
+  run at 0°, 90° and 45° to the fold, none along it;
+- ``lattice``: the world's lattice (`sheet_mesh.lattice`), on which no diagonal lies;
+- ``cut``: the lattice with the B-D diagonal cut into it (triangles it crosses split along it;
+  vertices within ``--snap-mm`` of it count as on it, so no sliver forms), so the fold line
+  alone lies on mesh edges.
+
+No crease forms (nothing presses one edge hard enough), so this measures the mesh alone: a
+paper loop squashed flat rolls its nose across the sheet to the fold line, and bends tight only
+where mesh edges run along it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import mujoco
+import numpy as np
+
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
+from paperhand.world.paper_sheet import PaperMaterial
+from paperhand.world.sheet_mesh import SheetMesh, lattice
+
+SIDE_M = 0.15
+LAYERS_M = 0.0008
+"""Underside of a plate on two flat layers: two paper thicknesses of collision radius each."""
+
+
+def grid(cells: int, along_fold: bool = True) -> SheetMesh:
+    """Square cells split along their B-D diagonal (parallel to the fold) or their A-C one."""
+    xs = np.linspace(0.0, SIDE_M, cells + 1)
+    points = np.array([(x, y, 0.0) for y in xs for x in xs])
+    triangles = []
+    for j in range(cells):
+        for i in range(cells):
+            a, b = j * (cells + 1) + i, j * (cells + 1) + i + 1
+            c, d = b + cells + 1, a + cells + 1
+            triangles += [(a, b, d), (b, c, d)] if along_fold else [(a, b, c), (a, c, d)]
+    return SheetMesh(points, np.array(triangles))
+
+
+def cut(mesh: SheetMesh, point: np.ndarray, direction: np.ndarray, snap_m: float) -> SheetMesh:
+    """The mesh with the line through ``point`` along ``direction`` cut into it."""
+    normal = np.array([-direction[1], direction[0]]) / np.linalg.norm(direction)
+    side = (mesh.points[:, :2] - point) @ normal
+    sign = np.where(np.abs(side) < snap_m, 0, np.sign(side)).astype(int)
+    points, crossings = list(mesh.points), {}
+
+    def crossing(a: int, b: int) -> int:
+        key = (min(a, b), max(a, b))
+        if key not in crossings:
+            t = side[key[0]] / (side[key[0]] - side[key[1]])
+            crossings[key] = len(points)
+            points.append((1 - t) * mesh.points[key[0]] + t * mesh.points[key[1]])
+        return crossings[key]
+
+    triangles = []
+    for triangle in mesh.triangles:
+        s = sign[triangle]
+        if not ((s > 0).any() and (s < 0).any()):
+            triangles.append(tuple(triangle))
+        elif (s == 0).any():
+            a, b, c = np.roll(triangle, -int(np.flatnonzero(s == 0)[0]))
+            m = crossing(b, c)
+            triangles += [(a, b, m), (a, m, c)]
+        else:
+            a, b, c = np.roll(triangle, -int(np.flatnonzero(s != np.sign(s.sum()))[0]))
+            ab, ac = crossing(a, b), crossing(a, c)
+            triangles += [(a, ab, ac), (ab, b, c), (ab, c, ac)]
+    return SheetMesh(np.array(points), np.array(triangles))
+
+
+def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
+    paper = PaperMaterial()
+    across = np.array([1.0, 1.0]) / np.sqrt(2)
+    plate_xy = np.full(2, SIDE_M / 2) - across * 0.01
+    contact = f'solimp="{CONTACT_SOLIMP}" solref="{CONTACT_SOLREF}"'
+    return f"""<mujoco><option timestep="0.001" integrator="discrete" solver="Newton"
+      cone="elliptic" impratio="10" tolerance="1e-8"><flag refsafe="disable"/></option>
+    <worldbody>
+      <geom type="plane" size="0.4 0.4 0.01" friction="0.4" priority="1" contype="2"
+        conaffinity="2" {contact}/>
+      <body name="carrier" mocap="true" pos="{SIDE_M} {SIDE_M} 0.0002"/>
+      <body name="anchor" mocap="true" pos="0 0 0.0002"/>
+      <body name="plate" pos="{plate_xy[0]} {plate_xy[1]} 0" quat="0.9238795 0 0 0.3826834">
+        <joint name="lift" type="slide" axis="0 0 1" damping="60"/>
+        <geom type="box" size="0.045 0.12 0.003" mass="{plate_kg}" contype="2" conaffinity="2"
+          friction="0.5" {contact}/></body>
+      <flexcomp name="paper" type="direct" dim="2" radius="{paper.radius_m}"
+        mass="{paper.grammage_g_m2 * SIDE_M**2 / 1000}" pos="0 0 0.0002"
+        point="{" ".join(f"{v:.6f}" for v in mesh.points.ravel())}"
+        element="{" ".join(map(str, mesh.triangles.ravel()))}">
+        <elasticity young="{paper.young_pa}" poisson="{paper.poisson}"
+          thickness="{paper.thickness_m}" elastic2d="both" damping="{paper.damping}"/>
+        <contact solimp="{CONTACT_SOLIMP}" solref="{paper.solref}" friction="{paper.friction}"
+          condim="3" contype="3" conaffinity="3" selfcollide="auto"/></flexcomp>
+    </worldbody>
+    <equality>
+      <connect body1="paper_{carried}" body2="carrier" anchor="0 0 0" solref="0.002 1"/>
+      <connect body1="paper_{held}" body2="anchor" anchor="0 0 0" solref="0.002 1"/>
+    </equality></mujoco>"""
+
+
+def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
+    corner = {name: int(np.argmin(np.linalg.norm(mesh.points[:, :2] - xy, axis=1)))
+              for name, xy in (("A", (0.0, 0.0)), ("C", (SIDE_M, SIDE_M)))}
+    model = mujoco.MjModel.from_xml_string(scene(mesh, corner["C"], corner["A"], plate_n / 9.81))
+    data = mujoco.MjData(model)
+    lift, lift_dof = model.joint("lift").qposadr[0], model.joint("lift").dofadr[0]
+    plate = model.body("plate").id
+    vertices = data.flexvert_xpos
+    start = time.perf_counter()
+
+    def steps(count: int, plate_up: bool = True) -> None:
+        for _ in range(count):
+            if plate_up:
+                data.qpos[lift], data.qvel[lift_dof] = 0.15, 0.0
+            mujoco.mj_step(model, data)
+
+    middle, across = np.full(2, SIDE_M / 2), np.array([1.0, 1.0]) / np.sqrt(2)
+    reach = float((np.array([SIDE_M, SIDE_M]) - middle) @ across)
+    steps(100)
+    arc_steps = 2000
+    for k in range(1, arc_steps + 1):
+        angle = 0.985 * np.pi * k / arc_steps
+        xy = middle + across * reach * np.cos(angle)
+        data.mocap_pos[0] = [*xy, 0.0002 + reach * np.sin(angle) + 0.004 * angle / np.pi]
+        steps(1)
+    lowered_from = data.mocap_pos[0].copy()
+    for k in range(1, 501):
+        data.mocap_pos[0] = lowered_from + (np.array([0.0, 0.0, LAYERS_M]) - lowered_from) * k / 500
+        steps(1)
+    band = np.abs((mesh.points[:, :2] - middle) @ across) < 0.015
+    loop_mm = float(vertices[band, 2].max() * 1000)
+    data.qpos[lift], data.qvel[lift_dof] = 0.08, 0.0
+    steps(3000, plate_up=False)
+    c_to_a = np.linalg.norm(vertices[corner["C"]] - vertices[corner["A"]])
+    return {
+        "vertices": len(mesh.points),
+        "loop_before_press_mm": round(loop_mm, 1),
+        "plate_underside_mm": round(float(data.xpos[plate][2] - 0.003) * 1000, 2),
+        "paper_within_15mm_of_fold_max_mm": round(float(vertices[band, 2].max() * 1000), 2),
+        "C_to_A_mm": round(float(c_to_a * 1000), 2),
+        "wall_s": round(time.perf_counter() - start, 1),
+    }
+
+
+def mesh_named(name: str, spacing_m: float, snap_m: float) -> SheetMesh:
+    if name in ("grid", "grid-across"):
+        return grid(round(SIDE_M / spacing_m), along_fold=name == "grid")
+    if name == "lattice":
+        return lattice((SIDE_M, SIDE_M), spacing_m)
+    if name == "cut":
+        return cut(lattice((SIDE_M, SIDE_M), spacing_m), np.full(2, SIDE_M / 2),
+                   np.array([1.0, -1.0]), snap_m)
+    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice or cut")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--meshes", nargs="+", default=["grid", "lattice", "cut"])
+    parser.add_argument("--spacing-mm", type=float, default=10.0)
+    parser.add_argument("--snap-mm", type=float, default=1.0)
+    parser.add_argument("--plate-n", type=float, default=2.9)
+    args = parser.parse_args()
+    for name in args.meshes:
+        mesh = mesh_named(name, args.spacing_mm / 1000, args.snap_mm / 1000)
+        row = {"mesh": name, "spacing_mm": args.spacing_mm, "plate_n": args.plate_n}
+        print(json.dumps(row | press(mesh, args.plate_n)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
