@@ -9,7 +9,8 @@ centroid of the triangles it touches, measured across the task's ideal fold line
 sharpest bend lies within one mesh spacing along the line from it. The report gives the
 pressing time by the paper's distance from press to bend (within one mesh spacing, where the
 crease rule can act, and farther bands; the nail's first hold by the pinch lies far from the
-line by design), also per phase of the running behaviour with the edges each phase creased;
+line by design), also per phase of the running behaviour with the edges each phase creased
+and how long the nail pressed the table (the finger stop under its surface) instead of paper;
 when edges creased and the creased edges' set and final fold angles; the run's failure
 reason; and ground truth's verdict and fold metrics.
 
@@ -28,6 +29,7 @@ import pickle
 from itertools import pairwise
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import py_trees
 
@@ -57,6 +59,17 @@ def _press(world, nail: int) -> tuple[float, np.ndarray | None]:
     return force, presses @ centres / force
 
 
+def _on_table(world, nail: int, stop: int, buffer: np.ndarray) -> float:
+    """The nail's normal force on the finger stop under the table's surface (N): it presses the
+    table, not paper."""
+    data, force = world.data, 0.0
+    for i in range(data.ncon):
+        if {int(data.contact.geom[i][0]), int(data.contact.geom[i][1])} == {nail, stop}:
+            mujoco.mj_contactForce(world.model, data, i, buffer)
+            force += float(buffer[0])
+    return force
+
+
 def run(
     task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
     memory_out: Path | None = None,
@@ -69,6 +82,7 @@ def run(
                          rng=np.random.default_rng(seed))
     tree.setup(context=context)
     nail = world.model.geom(dual_arm.tip_geom("m1")).id
+    stop, buffer = world.model.geom("finger_stop").id, np.zeros(6)
     line = world._fold_line()
     along_unit = np.array([-line.normal[1], line.normal[0]])
     crease = world.crease
@@ -85,7 +99,8 @@ def run(
         robot.advance()
         tip = tree.tip()
         phase = phases.setdefault(f"{tip.name}: {tip.feedback_message}" if tip else "",
-                                  {"press_s": 0.0, "near_bend_s": 0.0, "creased": 0})
+                                  {"press_s": 0.0, "near_bend_s": 0.0, "on_table_s": 0.0,
+                                   "creased": 0})
         newly = len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
         if newly:
             phase["creased"] += newly
@@ -94,6 +109,8 @@ def run(
             continue
         next_sample = robot.time_s + every_s
         force, at = _press(world, nail)
+        if force < min_force_n and _on_table(world, nail, stop, buffer) >= min_force_n:
+            phase["on_table_s"] += every_s
         if at is None or force < min_force_n:
             continue
         angles = crease.fold_angles_deg(world.data)
@@ -130,7 +147,8 @@ def run(
         "creased_final_deg_quartiles": np.percentile(now_deg, [0, 25, 50, 75, 100]).round(1).tolist()
         if now_deg.size else [],
         "by_phase": {name: {k: round(v, 2) for k, v in found.items()}
-                     for name, found in phases.items() if found["press_s"] or found["creased"]},
+                     for name, found in phases.items()
+                     if found["press_s"] or found["creased"] or found["on_table_s"]},
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
                                     "crease_span_fraction", "sheet_drift_mm")},
     }
