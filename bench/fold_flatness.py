@@ -8,7 +8,8 @@ only up and down, 240 × 90 mm, laid along the diagonal) then comes down on the 
 and presses it with its weight, C still held on A, and the plate's height says how flat the
 two layers and their nose were pressed: two flat layers put its underside 0.8 mm up.
 
-    python bench/fold_flatness.py [--meshes grid lattice cut] [--plate-n 2.9] [--spacing-mm 10]
+    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned cut] [--plate-n 2.9] [--spacing-mm 10]
+                                  [--turn-deg 0]
 
 Meshes:
 - ``grid``: square cells each split along their B-D diagonal, so the fold line and every line
@@ -16,6 +17,8 @@ Meshes:
 - ``grid-across``: the same cells split along their A-C diagonal, across the fold: mesh lines
   run at 0°, 90° and 45° to the fold, none along it;
 - ``lattice``: the world's lattice (`sheet_mesh.lattice`), on which no diagonal lies;
+- ``aligned``: a lattice like the world's but turned so that its rows run along the fold
+  (``--turn-deg`` off it), one row on the fold line;
 - ``cut``: the lattice with the B-D diagonal cut into it (triangles it crosses split along it;
   vertices within ``--snap-mm`` of it count as on it, so no sliver forms), so the fold line
   alone lies on mesh edges.
@@ -31,6 +34,7 @@ import argparse
 import json
 import time
 
+import cv2
 import mujoco
 import numpy as np
 
@@ -55,6 +59,41 @@ def grid(cells: int, along_fold: bool = True) -> SheetMesh:
             c, d = b + cells + 1, a + cells + 1
             triangles += [(a, b, d), (b, c, d)] if along_fold else [(a, b, c), (a, c, d)]
     return SheetMesh(points, np.array(triangles))
+
+
+def aligned(spacing_m: float, turn_deg: float) -> SheetMesh:
+    """A near-equilateral lattice whose rows run along the B-D diagonal (turned by
+    ``turn_deg``), one row on it, Delaunay-triangulated (OpenCV's `Subdiv2D`) with points every
+    spacing along the sheet's outline and none within 0.45 spacing of it."""
+    angle = np.radians(-45.0 + turn_deg)
+    along, up = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
+    row = spacing_m * np.sqrt(3) / 2
+    count = int(SIDE_M * np.sqrt(2) / row) + 2
+    grid_points = np.array([
+        np.full(2, SIDE_M / 2) + along * (k + 0.5 * (r % 2)) * spacing_m + up * r * row
+        for r in range(-count, count + 1) for k in range(-count, count + 1)
+    ])
+    margin = 0.45 * spacing_m
+    inner = grid_points[((grid_points > margin) & (grid_points < SIDE_M - margin)).all(axis=1)]
+    corners = np.array([(0, 0), (SIDE_M, 0), (SIDE_M, SIDE_M), (0, SIDE_M)], float)
+    per_side = round(SIDE_M / spacing_m)
+    outline = [a + (b - a) * k / per_side for a, b in zip(corners, np.roll(corners, -1, axis=0),
+                                                          strict=True) for k in range(per_side)]
+    points = np.vstack([outline, inner])
+    scale = 1e4
+    subdivision = cv2.Subdiv2D((-1, -1, round(SIDE_M * scale) + 3, round(SIDE_M * scale) + 3))
+    for x, y in points:
+        subdivision.insert((float(x * scale), float(y * scale)))
+    triangles = []
+    for corners_xy in subdivision.getTriangleList().reshape(-1, 3, 2) / scale:
+        if (corners_xy < -1e-9).any() or (corners_xy > SIDE_M + 1e-9).any():
+            continue
+        ids = [int(np.argmin(np.linalg.norm(points - q, axis=1))) for q in corners_xy]
+        a, b, c = points[ids]
+        if np.cross(np.r_[b - a, 0.0], np.r_[c - a, 0.0])[2] < 0:
+            ids = [ids[0], ids[2], ids[1]]
+        triangles.append(ids)
+    return SheetMesh(np.c_[points, np.zeros(len(points))], np.array(triangles))
 
 
 def cut(mesh: SheetMesh, point: np.ndarray, direction: np.ndarray, snap_m: float) -> SheetMesh:
@@ -163,15 +202,17 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
     }
 
 
-def mesh_named(name: str, spacing_m: float, snap_m: float) -> SheetMesh:
+def mesh_named(name: str, spacing_m: float, snap_m: float, turn_deg: float) -> SheetMesh:
     if name in ("grid", "grid-across"):
         return grid(round(SIDE_M / spacing_m), along_fold=name == "grid")
     if name == "lattice":
         return lattice((SIDE_M, SIDE_M), spacing_m)
+    if name == "aligned":
+        return aligned(spacing_m, turn_deg)
     if name == "cut":
         return cut(lattice((SIDE_M, SIDE_M), spacing_m), np.full(2, SIDE_M / 2),
                    np.array([1.0, -1.0]), snap_m)
-    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice or cut")
+    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned or cut")
 
 
 def main() -> None:
@@ -180,9 +221,11 @@ def main() -> None:
     parser.add_argument("--spacing-mm", type=float, default=10.0)
     parser.add_argument("--snap-mm", type=float, default=1.0)
     parser.add_argument("--plate-n", type=float, default=2.9)
+    parser.add_argument("--turn-deg", type=float, default=0.0,
+                        help="the aligned lattice's rows this far off the fold line")
     args = parser.parse_args()
     for name in args.meshes:
-        mesh = mesh_named(name, args.spacing_mm / 1000, args.snap_mm / 1000)
+        mesh = mesh_named(name, args.spacing_mm / 1000, args.snap_mm / 1000, args.turn_deg)
         row = {"mesh": name, "spacing_mm": args.spacing_mm, "plate_n": args.plate_n}
         print(json.dumps(row | press(mesh, args.plate_n)), flush=True)
 
