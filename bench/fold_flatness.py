@@ -6,10 +6,12 @@ on a table. Its corner C is carried over onto A along the arc of a fold about th
 lowered onto A, so the fold is exactly the one the valley fold makes. A plate (a box that slides
 only up and down, 240 × 90 mm, laid along the diagonal) then comes down on the fold from above
 and presses it with its weight, C still held on A, and the plate's height says how flat the
-two layers and their nose were pressed: two flat layers put its underside 0.8 mm up.
+two layers and their nose were pressed: two flat layers put its underside 0.8 mm up. Each row
+also gives the highest paper under the plate, and how far from the fold line it lies on the flat
+sheet and now (negative: on A's side).
 
-    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned cut] [--plate-n 2.9] [--spacing-mm 10]
-                                  [--turn-deg 0]
+    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned cut]
+                                  [--plate-n 2.9] [--spacing-mm 10] [--turn-deg 0]
 
 Meshes:
 - ``grid``: square cells each split along their B-D diagonal, so the fold line and every line
@@ -192,12 +194,20 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
     data.qpos[lift], data.qvel[lift_dof] = 0.08, 0.0
     steps(3000, plate_up=False)
     c_to_a = np.linalg.norm(vertices[corner["C"]] - vertices[corner["A"]])
+    now_across = (vertices[:, :2] - middle) @ across
+    under = (now_across > -0.055) & (now_across < 0.035)
+    top = int(np.argmax(np.where(under, vertices[:, 2], -np.inf)))
     return {
         "vertices": len(mesh.points),
         "loop_before_press_mm": round(loop_mm, 1),
         "plate_underside_mm": round(float(data.xpos[plate][2] - 0.003) * 1000, 2),
         "paper_within_15mm_of_fold_max_mm": round(float(vertices[band, 2].max() * 1000), 2),
         "C_to_A_mm": round(float(c_to_a * 1000), 2),
+        "highest_under_plate": {
+            "height_mm": round(float(vertices[top, 2] * 1000), 2),
+            "from_fold_line_flat_mm": round(float((mesh.points[top, :2] - middle) @ across) * 1000, 1),
+            "from_fold_line_now_mm": round(float(now_across[top]) * 1000, 1),
+        },
         "wall_s": round(time.perf_counter() - start, 1),
     }
 
