@@ -10,7 +10,7 @@ two layers and their nose were pressed: two flat layers put its underside 0.8 mm
 also gives the highest paper under the plate, and how far from the fold line it lies on the flat
 sheet and now (negative: on A's side).
 
-    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned cut]
+    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned rows cut]
                                   [--plate-n 2.9] [--spacing-mm 10] [--turn-deg 0]
 
 Meshes:
@@ -21,6 +21,7 @@ Meshes:
 - ``lattice``: the world's lattice (`sheet_mesh.lattice`), on which no diagonal lies;
 - ``aligned``: a lattice like the world's but turned so that its rows run along the fold
   (``--turn-deg`` off it), one row on the fold line;
+- ``rows``: the turned lattice with every row cut through to the outline (``--snap-mm``);
 - ``cut``: the lattice with the B-D diagonal cut into it (triangles it crosses split along it;
   vertices within ``--snap-mm`` of it count as on it, so no sliver forms), so the fold line
   alone lies on mesh edges.
@@ -129,6 +130,19 @@ def cut(mesh: SheetMesh, point: np.ndarray, direction: np.ndarray, snap_m: float
     return SheetMesh(np.array(points), np.array(triangles))
 
 
+def rows_cut(mesh: SheetMesh, spacing_m: float, turn_deg: float, snap_m: float) -> SheetMesh:
+    """The turned lattice with every row line cut through to the sheet's outline, so that each
+    runs on mesh edges from edge to edge (the lattice's own rows stop short of the outline,
+    where the triangulation meets the outline's points)."""
+    angle = np.radians(-45.0 + turn_deg)
+    along, up = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
+    row = spacing_m * np.sqrt(3) / 2
+    count = int(SIDE_M * np.sqrt(2) / 2 / row) + 1
+    for r in range(-count, count + 1):
+        mesh = cut(mesh, np.full(2, SIDE_M / 2) + up * r * row, along, snap_m)
+    return mesh
+
+
 def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
     paper = PaperMaterial()
     across = np.array([1.0, 1.0]) / np.sqrt(2)
@@ -219,10 +233,12 @@ def mesh_named(name: str, spacing_m: float, snap_m: float, turn_deg: float) -> S
         return lattice((SIDE_M, SIDE_M), spacing_m)
     if name == "aligned":
         return aligned(spacing_m, turn_deg)
+    if name == "rows":
+        return rows_cut(aligned(spacing_m, turn_deg), spacing_m, turn_deg, snap_m)
     if name == "cut":
         return cut(lattice((SIDE_M, SIDE_M), spacing_m), np.full(2, SIDE_M / 2),
                    np.array([1.0, -1.0]), snap_m)
-    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned or cut")
+    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned, rows or cut")
 
 
 def main() -> None:
