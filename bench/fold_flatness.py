@@ -37,11 +37,13 @@ import argparse
 import json
 import time
 
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+
+# isort: split
 import cv2
 import mujoco
 import numpy as np
 
-import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
 from paperhand.world.paper_sheet import PaperMaterial
 from paperhand.world.sheet_mesh import SheetMesh, lattice

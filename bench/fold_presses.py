@@ -19,6 +19,11 @@ reason; and ground truth's verdict and fold metrics.
 A task file works as well, so a variant of a primitive's parameters can be measured by writing
 it in YAML. ``--memory PATH`` pickles what the behaviours remember at the end (the corner
 tracker with the frames the success check judged), to study the judge on them.
+
+``--mesh grid`` is a diagnosis, never a result: it swaps the world's lattice for 10 mm squares
+split along the B-D diagonal (`bench/fold_flatness.py`), so that every line parallel to a C-A
+fold lies on mesh edges and the fold can press flat; what still fails then is the primitives'
+doing, not the mesh's (15 cm square sheets only).
 """
 
 from __future__ import annotations
@@ -29,18 +34,23 @@ import pickle
 from itertools import pairwise
 from pathlib import Path
 
+import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
+
+# isort: split
 import mujoco
 import numpy as np
 import py_trees
+from fold_flatness import SIDE_M, grid
 
-import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 from paperhand.behaviours.context import RunContext
 from paperhand.robots import dual_arm
 from paperhand.robots.interface_only import InterfaceOnly
 from paperhand.session import load, truth_success
 from paperhand.tasks.compiler import compile_task
 from paperhand.tasks.runner import _failure_reason
+from paperhand.world import origami
 from paperhand.world.catalog import worlds
+from paperhand.world.sheet_mesh import SheetMesh
 
 BANDS_MM = (0.0, 10.0, 30.0, 60.0, np.inf)
 """Press-to-bend distance bands of the report (mm of flat paper; the first is one mesh spacing
@@ -70,10 +80,18 @@ def _on_table(world, nail: int, stop: int, buffer: np.ndarray) -> float:
     return force
 
 
+def _grid_mesh(size_m: tuple[float, float], spacing_m: float) -> SheetMesh:
+    if size_m != (SIDE_M, SIDE_M):
+        raise SystemExit(f"--mesh grid needs a {SIDE_M * 1000:g} mm square sheet")
+    return grid(round(SIDE_M / spacing_m))
+
+
 def run(
     task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
-    memory_out: Path | None = None,
+    memory_out: Path | None = None, mesh: str = "lattice",
 ) -> dict[str, object]:
+    if mesh == "grid":
+        origami.lattice = _grid_mesh
     graph = load(task, {})
     world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
     tree = compile_task(graph)
@@ -163,9 +181,11 @@ def main() -> None:
     parser.add_argument("--sim-s", type=float, help="stop after this much simulated time")
     parser.add_argument("--memory", type=Path, help="pickle what the behaviours remember at "
                         "the end (the corner tracker and its frames) here")
+    parser.add_argument("--mesh", choices=("lattice", "grid"), default="lattice",
+                        help="grid: a diagnosis on a mesh with lines along the fold (docstring)")
     args = parser.parse_args()
     print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s,
-                         args.memory)))
+                         args.memory, args.mesh)))
 
 
 if __name__ == "__main__":
