@@ -1,6 +1,6 @@
 """How flat a plate can press a diagonal fold, by the sheet's mesh.
 
-A sheet of the origami world's paper (15 cm, `PaperMaterial`, the world's stiff contacts) lies
+A sheet of the origami world's paper (15 cm, the world's own `sheet_body` on each mesh) lies
 on a table. Its corner C is carried over onto A along the arc of a fold about the B-D diagonal
 (a `connect` equality to a mocap body, as the pinch holds a corner; A is held the same way), and
 lowered onto A, so the fold is exactly the one the valley fold makes. A plate (a box that slides
@@ -45,10 +45,15 @@ import mujoco
 import numpy as np
 
 from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
-from paperhand.world.paper_sheet import PaperMaterial
+from paperhand.sheet import SheetSpec
+from paperhand.world.paper_sheet import sheet_assets, sheet_body
 from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 SIDE_M = 0.15
+SHEET = SheetSpec(size_mm=(SIDE_M * 1000, SIDE_M * 1000))
+MIDDLE = np.full(2, SIDE_M / 2)
+ACROSS = np.array([1.0, 1.0]) / np.sqrt(2)
+"""Unit normal of the B-D fold line, toward C."""
 LAYERS_M = 0.0008
 """Underside of a plate on two flat layers: two paper thicknesses of collision radius each."""
 
@@ -66,16 +71,21 @@ def grid(cells: int, along_fold: bool = True) -> SheetMesh:
     return SheetMesh(points, np.array(triangles))
 
 
+def _rows(spacing_m: float, turn_deg: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """The turned lattice's row direction, the unit normal to its rows, and the row height."""
+    angle = np.radians(-45.0 + turn_deg)
+    along, up = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
+    return along, up, spacing_m * np.sqrt(3) / 2
+
+
 def aligned(spacing_m: float, turn_deg: float) -> SheetMesh:
     """A near-equilateral lattice whose rows run along the B-D diagonal (turned by
     ``turn_deg``), one row on it, Delaunay-triangulated (OpenCV's `Subdiv2D`) with points every
     spacing along the sheet's outline and none within 0.45 spacing of it."""
-    angle = np.radians(-45.0 + turn_deg)
-    along, up = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
-    row = spacing_m * np.sqrt(3) / 2
+    along, up, row = _rows(spacing_m, turn_deg)
     count = int(SIDE_M * np.sqrt(2) / row) + 2
     grid_points = np.array([
-        np.full(2, SIDE_M / 2) + along * (k + 0.5 * (r % 2)) * spacing_m + up * r * row
+        MIDDLE + along * (k + 0.5 * (r % 2)) * spacing_m + up * r * row
         for r in range(-count, count + 1) for k in range(-count, count + 1)
     ])
     margin = 0.45 * spacing_m
@@ -136,22 +146,21 @@ def rows_cut(mesh: SheetMesh, spacing_m: float, turn_deg: float, snap_m: float) 
     """The turned lattice with every row line cut through to the sheet's outline, so that each
     runs on mesh edges from edge to edge (the lattice's own rows stop short of the outline,
     where the triangulation meets the outline's points)."""
-    angle = np.radians(-45.0 + turn_deg)
-    along, up = np.array([np.cos(angle), np.sin(angle)]), np.array([-np.sin(angle), np.cos(angle)])
-    row = spacing_m * np.sqrt(3) / 2
+    along, up, row = _rows(spacing_m, turn_deg)
     count = int(SIDE_M * np.sqrt(2) / 2 / row) + 1
     for r in range(-count, count + 1):
-        mesh = cut(mesh, np.full(2, SIDE_M / 2) + up * r * row, along, snap_m)
+        mesh = cut(mesh, MIDDLE + up * r * row, along, snap_m)
     return mesh
 
 
 def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
-    paper = PaperMaterial()
-    across = np.array([1.0, 1.0]) / np.sqrt(2)
-    plate_xy = np.full(2, SIDE_M / 2) - across * 0.01
+    """The table, the world's sheet on ``mesh`` (`sheet_body`), the two mocap holds and the
+    plate."""
+    plate_xy = MIDDLE - ACROSS * 0.01
     contact = f'solimp="{CONTACT_SOLIMP}" solref="{CONTACT_SOLREF}"'
     return f"""<mujoco><option timestep="0.001" integrator="discrete" solver="Newton"
       cone="elliptic" impratio="10" tolerance="1e-8"><flag refsafe="disable"/></option>
+    <asset>{sheet_assets(SHEET)}</asset>
     <worldbody>
       <geom type="plane" size="0.4 0.4 0.01" friction="0.4" priority="1" contype="2"
         conaffinity="2" {contact}/>
@@ -161,14 +170,7 @@ def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
         <joint name="lift" type="slide" axis="0 0 1" damping="60"/>
         <geom type="box" size="0.045 0.12 0.003" mass="{plate_kg}" contype="2" conaffinity="2"
           friction="0.5" {contact}/></body>
-      <flexcomp name="paper" type="direct" dim="2" radius="{paper.radius_m}"
-        mass="{paper.grammage_g_m2 * SIDE_M**2 / 1000}" pos="0 0 0.0002"
-        point="{" ".join(f"{v:.6f}" for v in mesh.points.ravel())}"
-        element="{" ".join(map(str, mesh.triangles.ravel()))}">
-        <elasticity young="{paper.young_pa}" poisson="{paper.poisson}"
-          thickness="{paper.thickness_m}" elastic2d="both" damping="{paper.damping}"/>
-        <contact solimp="{CONTACT_SOLIMP}" solref="{paper.solref}" friction="{paper.friction}"
-          condim="3" contype="3" conaffinity="3" selfcollide="auto"/></flexcomp>
+      {sheet_body(SHEET, np.array([0.0, 0.0, 0.0002]), 0.0, mesh)}
     </worldbody>
     <equality>
       <connect body1="paper_{carried}" body2="carrier" anchor="0 0 0" solref="0.002 1"/>
@@ -192,25 +194,24 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
                 data.qpos[lift], data.qvel[lift_dof] = 0.15, 0.0
             mujoco.mj_step(model, data)
 
-    middle, across = np.full(2, SIDE_M / 2), np.array([1.0, 1.0]) / np.sqrt(2)
-    reach = float((np.array([SIDE_M, SIDE_M]) - middle) @ across)
+    reach = float((np.array([SIDE_M, SIDE_M]) - MIDDLE) @ ACROSS)
     steps(100)
     arc_steps = 2000
     for k in range(1, arc_steps + 1):
         angle = 0.985 * np.pi * k / arc_steps
-        xy = middle + across * reach * np.cos(angle)
+        xy = MIDDLE + ACROSS * reach * np.cos(angle)
         data.mocap_pos[0] = [*xy, 0.0002 + reach * np.sin(angle) + 0.004 * angle / np.pi]
         steps(1)
     lowered_from = data.mocap_pos[0].copy()
     for k in range(1, 501):
         data.mocap_pos[0] = lowered_from + (np.array([0.0, 0.0, LAYERS_M]) - lowered_from) * k / 500
         steps(1)
-    band = np.abs((mesh.points[:, :2] - middle) @ across) < 0.015
+    band = np.abs((mesh.points[:, :2] - MIDDLE) @ ACROSS) < 0.015
     loop_mm = float(vertices[band, 2].max() * 1000)
     data.qpos[lift], data.qvel[lift_dof] = 0.08, 0.0
     steps(3000, plate_up=False)
     c_to_a = np.linalg.norm(vertices[corner["C"]] - vertices[corner["A"]])
-    now_across = (vertices[:, :2] - middle) @ across
+    now_across = (vertices[:, :2] - MIDDLE) @ ACROSS
     under = (now_across > -0.055) & (now_across < 0.035)
     top = int(np.argmax(np.where(under, vertices[:, 2], -np.inf)))
     return {
@@ -221,7 +222,7 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
         "C_to_A_mm": round(float(c_to_a * 1000), 2),
         "highest_under_plate": {
             "height_mm": round(float(vertices[top, 2] * 1000), 2),
-            "from_fold_line_flat_mm": round(float((mesh.points[top, :2] - middle) @ across) * 1000, 1),
+            "from_fold_line_flat_mm": round(float((mesh.points[top, :2] - MIDDLE) @ ACROSS) * 1000, 1),
             "from_fold_line_now_mm": round(float(now_across[top]) * 1000, 1),
         },
         "wall_s": round(time.perf_counter() - start, 1),
@@ -238,8 +239,7 @@ def mesh_named(name: str, spacing_m: float, snap_m: float, turn_deg: float) -> S
     if name == "rows":
         return rows_cut(aligned(spacing_m, turn_deg), spacing_m, turn_deg, snap_m)
     if name == "cut":
-        return cut(lattice((SIDE_M, SIDE_M), spacing_m), np.full(2, SIDE_M / 2),
-                   np.array([1.0, -1.0]), snap_m)
+        return cut(lattice((SIDE_M, SIDE_M), spacing_m), MIDDLE, np.array([1.0, -1.0]), snap_m)
     raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned, rows or cut")
 
 

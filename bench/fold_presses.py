@@ -31,8 +31,10 @@ from __future__ import annotations
 import argparse
 import json
 import pickle
+from contextlib import nullcontext
 from itertools import pairwise
 from pathlib import Path
+from unittest import mock
 
 import paperhand  # noqa: F401  (sets MUJOCO_GL before MuJoCo loads)
 
@@ -90,10 +92,10 @@ def run(
     task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
     memory_out: Path | None = None, mesh: str = "lattice",
 ) -> dict[str, object]:
-    if mesh == "grid":
-        origami.lattice = _grid_mesh
     graph = load(task, {})
-    world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
+    swap = mock.patch.object(origami, "lattice", _grid_mesh) if mesh == "grid" else nullcontext()
+    with swap:
+        world = worlds()[graph.world].build(graph.world_params, graph.sheet, seed)
     tree = compile_task(graph)
     robot = world.robot
     context = RunContext(robot=InterfaceOnly(robot), sheet=graph.sheet,
