@@ -84,6 +84,14 @@ class CardStackParams(Params):
     follower_damping_ns_per_mm: float = Field(
         0.5, gt=0.0, le=100.0, description="follower damper: a wall during a stroke"
     )
+    follower_back_travel_mm: float = Field(
+        10.0,
+        gt=0.0,
+        le=50.0,
+        description="how far the stack can push the follower back before a stop: a spring "
+        "follower yields over its spring's travel (the plate retreats up to 1.9 mm under a "
+        "10-card stack; a 1 mm stop made that stack a rigid block under the feed tip)",
+    )
     camera_width_px: int = Field(200, ge=32, le=1280)
     camera_height_px: int = Field(24, ge=8, le=960)
     camera_distance_mm: float = Field(80.0, gt=20.0)
@@ -167,7 +175,10 @@ def _follower(p: CardStackParams) -> Follower | None:
     if p.follower_force_n == 0.0:
         return None
     return Follower(
-        p.follower_force_n, p.follower_rate_n_per_mm * 1000.0, p.follower_damping_ns_per_mm * 1000.0
+        p.follower_force_n,
+        p.follower_rate_n_per_mm * 1000.0,
+        p.follower_damping_ns_per_mm * 1000.0,
+        p.follower_back_travel_mm / 1000.0,
     )
 
 

@@ -138,11 +138,14 @@ class Follower:
     """N/m."""
     damping: float
     """N·s/m."""
+    back_travel: float
+    """m the plate can be pushed back from where it starts, before its stop."""
     mass: float = 0.02
 
     def joint(self, travel: float) -> str:
         return (
-            f'<joint name="follower" type="slide" axis="0 1 0" range="-0.001 {travel:.6g}" '
+            f'<joint name="follower" type="slide" axis="0 1 0" '
+            f'range="{-self.back_travel:.6g} {travel:.6g}" '
             f'stiffness="{self.rate:.6g}" springref="{self.force / self.rate:.6g}" '
             f'damping="{self.damping:.6g}" armature="0"/>'
         )
