@@ -41,3 +41,28 @@ def test_counts_the_strips_past_the_threshold(direction):
 def test_noise_does_not_change_the_count():
     rgb, cal = _image([25.0, 23.5], noise=12.0)
     assert sheets_past(rgb, cal, 12.0) == 2
+
+
+def _rendered(strips_mm, direction, mm_per_px=0.55, width=200, height=24):
+    """As a renderer draws it: a column is black when its centre (c + 0.5 in image
+    coordinates, pixel c spanning [c, c + 1)) lies on a strip [x, x + 1] mm."""
+    fx, cx = 80.0 / mm_per_px, width / 2
+    cal = calibration_from_pinhole(fx, cx, 80.0, 45.0, 1.0, direction)
+    x = direction * (np.arange(width) + 0.5 - cal.reference_column) * mm_per_px
+    rgb = np.full((height, width, 3), 244, np.uint8)
+    for start in strips_mm:
+        rgb[:, (x >= start) & (x <= start + 1.0)] = 5
+    return rgb, cal
+
+
+@pytest.mark.parametrize("direction", [1, -1])
+def test_a_strip_short_of_the_threshold_is_not_past_it(direction):
+    """A strip ending 0.1 mm short of x_thd has no pixel centre past it, in either image
+    direction (seen: with the column at x_thd counted as past when the sheets move toward the
+    image's left, a second card 1.3 mm short of x_thd read as 0.55 strips past it)."""
+    short, _ = _rendered([13.9], direction)
+    beyond, cal = _rendered([15.1], direction)
+    assert strips_past(short, cal, 15.0) == 0.0
+    assert sheets_past(beyond, cal, 15.0) == 1
+    both, _ = _rendered([13.9, 30.0], direction)
+    assert sheets_past(both, cal, 15.0) == 1

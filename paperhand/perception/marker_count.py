@@ -32,12 +32,13 @@ class MarkerCalibration:
     dark_level: int = 60
 
     def column(self, x_mm: float) -> int:
+        """The pixel edge nearest ``x_mm`` (pixel c spans image coordinates [c, c + 1))."""
         return round(self.reference_column + self.direction * x_mm / self.mm_per_px)
 
     def past(self, image: np.ndarray, x_mm: float) -> np.ndarray:
-        """The columns of ``image`` beyond ``x_mm`` in the feed direction."""
+        """The columns of ``image`` whose centres lie beyond ``x_mm`` in the feed direction."""
         column = max(0, min(image.shape[1], self.column(x_mm)))
-        return image[:, column:] if self.direction > 0 else image[:, : column + 1]
+        return image[:, column:] if self.direction > 0 else image[:, :column]
 
 
 def calibration_from_pinhole(
@@ -63,7 +64,7 @@ def marker_mask(rgb: np.ndarray, dark_level: int) -> np.ndarray:
 
 
 def marker_area_px(rgb: np.ndarray, calibration: MarkerCalibration, x_mm: float) -> int:
-    """Black pixels in the image past ``x_mm`` (its column and beyond, in the feed direction)."""
+    """Black pixels in the image past ``x_mm`` (columns whose centres lie beyond it)."""
     region = calibration.past(rgb, x_mm)
     if region.shape[1] == 0:
         return 0
