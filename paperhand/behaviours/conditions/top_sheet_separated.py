@@ -2,8 +2,10 @@
 
 A sheet whose marked rear edge passes x_sep overhangs the case floor by more than half its
 length and drops off into the bin. The condition holds on the frame where a marker that was
-seen past x_sep has left the view (none past x_sep minus a margin), and on later checks at
-that same robot time. Each such event
+seen past x_sep has left the view (none past x_sep minus a margin: under ``gone_strips``), and
+on later checks at that same robot time. A card tipping over the floor's end shows a slanted
+part of its marker that shrinks and grows again as it tumbles through the view (0.3 to 0.8
+of a strip); taken as gone below half a strip, one card counted twice. Each such event
 adds one to ``context.memory["sheets_separated"]``, which ``sheets_separated`` reads, and is
 published as the signal ``sheets_seen_separated`` (the world's ``sheets_separated`` metric is
 the ground truth).
@@ -42,6 +44,9 @@ class TopSheetSeparatedParams(StackCamera, LaserGauge):
         20.0, ge=0.0, description="gone means no marker past x_sep minus this margin"
     )
     min_strips: float = Field(0.5, gt=0.0, description="marker area that counts as a sheet")
+    gone_strips: float = Field(
+        0.1, gt=0.0, description="gone: less marker area than this past x_sep minus the margin"
+    )
 
 
 @condition("top_sheet_separated", TopSheetSeparatedParams, robots=("senoo-hand",))
@@ -61,8 +66,8 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
         if not memory.get(SIGHTED_KEY, False):
             return False, "no sheet past x_sep"
         near = stack_vision.strips_past(self.context, p, p.x_sep_mm - p.gone_margin_mm)
-        if near >= p.min_strips:
-            return False, f"top sheet back near x_sep ({near:.2f} strips)"
+        if near >= p.gone_strips:
+            return False, f"top sheet still in view near x_sep ({near:.2f} strips)"
         return self._separated()
 
     def _by_laser(self) -> tuple[bool, str]:
