@@ -99,10 +99,38 @@ def test_the_last_card_in_the_case_is_not_out_until_it_drops():
         assert world.truth.watch(world.model, world.data) is None
     assert list(world.truth.out_at) == [0]
     card1 = world.model.joint("card1").qposadr[0]
-    world.data.qpos[card1 + 2] -= 0.006  # card 1 sinks 6 mm: off the floor
+    world.data.qpos[card1 + 2] -= 0.006  # card 1 sinks 6 mm where it stands: it tipped
+    mujoco.mj_forward(world.model, world.data)
+    world.truth.watch(world.model, world.data)
+    assert list(world.truth.out_at) == [0]
+    world.data.qpos[card1 : card1 + 3] += 0.065 * world.geometry.d  # its centre past the floor
     mujoco.mj_forward(world.model, world.data)
     world.truth.watch(world.model, world.data)
     assert sorted(world.truth.out_at) == [0, 1]
+
+
+def test_a_card_tipped_over_on_the_floor_is_not_out():
+    """Knocked off the face, a card leans 45° forward on the floor in front of the stack: its
+    centre sinks over 5 mm, but it is still in the case (such cards stood up in the stack
+    again, and were counted out with the card that left before them)."""
+    world, _ = _world(())
+    m, d, g = world.model, world.data, world.geometry
+    adr = m.joint("card0").qposadr[0]
+    bottom = g.card_centre(0) - 0.5 * g.height * g.up
+    half = np.radians(-65.0) / 2  # 20° back to 45° forward, about the bottom edge
+    quat = np.array([np.cos(half), *(np.sin(half) * g.d)])
+    rot = np.empty(9)
+    mujoco.mju_quat2Mat(rot, quat)
+    turned = np.empty(4)
+    mujoco.mju_mulQuat(turned, quat, d.qpos[adr + 3 : adr + 7].copy())
+    d.qpos[adr : adr + 3] = bottom + rot.reshape(3, 3) @ (g.card_centre(0) - bottom)
+    d.qpos[adr + 3 : adr + 7] = turned
+    mujoco.mj_forward(m, d)
+    centre = d.xpos[world.truth.bodies[0]]
+    assert centre @ g.normal > g.front_offset  # in front of the stack
+    assert centre[2] < g.card_centre(0)[2] - 0.006
+    assert world.truth.watch(m, d) is None
+    assert world.truth.out_at == {}
 
 
 @pytest.mark.parametrize(("card", "behind"), [(1, 0), (5, 4)])

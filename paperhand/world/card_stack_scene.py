@@ -20,6 +20,8 @@ from paperhand.robots import senoo_hand
 CARD_CONTYPE = 'contype="2" conaffinity="1"'
 CASE_CONTYPE = 'contype="1" conaffinity="2"'
 UPPER_WALL_FROM_Z = 0.032
+FLOOR_TOP_Z = 0.0
+"""Height of the case floor's top face, on which the cards stand."""
 DAMPRATIO = 3.0
 """Contact damping ratio (solref's second number)."""
 
@@ -237,7 +239,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float, follower: Follower 
     side_pos[2] = 0.03
     floor_from, floor_to = back_rear - 0.02, g.leading_d + g.floor_overhang
     floor_pos = 0.5 * (floor_from + floor_to) * g.d + (g.face_n - 0.01) * g.n
-    floor_pos[2] = -0.005
+    floor_pos[2] = FLOOR_TOP_Z - 0.005
     backdrop = (g.face_n - 0.09) * g.n + np.array([0.0, 0.0, 0.05])
     yaw_quat = f"{np.cos(g.line_yaw / 2):.6g} 0 0 {np.sin(g.line_yaw / 2):.6g}"
     return f"""

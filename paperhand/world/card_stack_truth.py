@@ -1,11 +1,13 @@
 """Ground truth of the card stack, for metrics and tests only (never seen by behaviours).
 
 A card is *out* once its rear edge has passed the leading edge of every card still in the
-stack, or it has dropped off the case floor (its centre ``drop_m`` below where the cards
-stand: only a card past the floor's end sinks, and the camera may see its marker leave the
-view while it falls). Cards that come out within ``bundle_window_s`` of each other left
-together: a bundle of one is a single separation, a larger one a double feed. The watchdog
-stops a run when a card is ejected from the scene or tunnels through the case wall.
+stack, or it has dropped off the case floor: its centre has sunk ``drop_m`` while past the
+floor's end (it tips into the bin; the camera may see its marker leave the view while it
+falls), or is below the floor's top face. A card knocked off the face that tips back on the
+floor also sinks (6 mm at 45°) but stays in the case, and may stand up in the stack again.
+Cards that come out within ``bundle_window_s`` of each other left together: a bundle of one
+is a single separation, a larger one a double feed. The watchdog stops a run when a card is
+ejected from the scene or tunnels through the case wall.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from paperhand.world.card_stack_scene import StackGeometry
+from paperhand.world.card_stack_scene import FLOOR_TOP_Z, StackGeometry
 
 
 class StackTruth:
@@ -29,7 +31,8 @@ class StackTruth:
         self.out_at: dict[int, float] = {}
         self.max_past_thd = 0
         self.wall_offset = geometry.back_offset
-        self.dropped_z = float(geometry.card_centre(0)[2]) - self.drop_m
+        self.sunk_z = float(geometry.card_centre(0)[2]) - self.drop_m
+        self.floor_end = geometry.leading_d + geometry.floor_overhang
         follower = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "follower")
         self._follower_qpos = int(model.jnt_qposadr[follower]) if follower >= 0 else None
         self._d, self._n, self._normal = geometry.d, geometry.n, geometry.normal
@@ -68,7 +71,7 @@ class StackTruth:
         crossed = self._crossed(data, rear, lead, inside)
         if crossed:
             return crossed
-        for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre[:, 2])):
+        for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre)):
             self.out_at[int(i)] = float(data.time)
         inside = self._inside()
         past = int(np.count_nonzero(inside & (rear > self.x_thd)))
@@ -76,7 +79,7 @@ class StackTruth:
         return None
 
     def _leaving(
-        self, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, height: np.ndarray
+        self, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray, centre: np.ndarray
     ) -> np.ndarray:
         """Cards whose rear edge passed the leading edge of every other card still inside,
         or that dropped off the floor. The last card in the case has no other card to pass:
@@ -88,7 +91,9 @@ class StackTruth:
         edge = np.full(len(leads), first)
         if len(leads):
             edge[order[-1]] = second
-        return (rear > edge + 5e-4) | (height < self.dropped_z)
+        height = centre[:, 2]
+        tipping_off = (height < self.sunk_z) & (centre @ self._d > self.floor_end)
+        return (rear > edge + 5e-4) | tipping_off | (height < FLOOR_TOP_Z)
 
     def _crossed(
         self, data: mujoco.MjData, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray
