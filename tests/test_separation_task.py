@@ -30,3 +30,16 @@ def test_one_card_separated_singly_by_the_yaml_routine():
     assert measured["feed_ops"] >= 3
     assert measured["sheets_seen_separated"] == 1
     assert "sheets_separated" not in measured and "feed_ops" not in truth
+
+
+@pytest.mark.slow
+def test_the_fast_routine_does_not_return_the_sheet_after_one_leaving():
+    """Seed 9: the 4th card is past x_sep, dropping, when the 5th passes x_thd. Counted as an
+    overlap, that started a return stroke on the 5th card, now the top one with nothing in
+    front of its edge: the return tip hooked the edge and levered it and the cards behind off
+    the face (ERROR: they tumbled over one another). A sheet leaving past x_sep is not an
+    overlap."""
+    result = run(TASKS[1], seed=9)
+    assert result["status"] == "SUCCESS", result["reason"]
+    truth = result["truth"]
+    assert truth["sheets_separated"] == 7 and truth["double_feeds"] == 0, truth["bundles"]

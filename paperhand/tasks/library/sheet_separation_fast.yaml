@@ -7,6 +7,10 @@ description: >
   `feed_ip_amplitude_rad`: the tip slides about a third of a card along the face), and when a
   second sheet passes x_thd the stroke is left at once for the early return to its boundary
   (`finish_stroke: false`), the return finger making Table 1 strokes until one sheet remains.
+  A sheet past x_sep is leaving (it drops off) and is not an overlap with the one behind it:
+  returning then pressed the next sheet, by then the top one with nothing in front of its
+  edge, and the return tip could hook that edge and lever cards off the face. (The laser gauge
+  sits at x_thd only, so with `sensor: laser` the overlap is two sheets there, as before.)
   Physics as in sheet-separation. Sheets past x_thd are counted by the camera (edge markers)
   or with `--set sensor=laser` by the laser thickness gauge. Written only with the task
   language.
@@ -23,6 +27,7 @@ params:
   follower_force_n: {type: number, default: 0.2}
   timeout_s: {type: number, default: 120}
   x_thd_mm: {type: number, default: 15.0}
+  x_sep_mm: {type: number, default: 55.0, doc: "a sheet past this is leaving: it drops off"}
   feed_ip_amplitude_rad: {type: number, default: 0.45}
   finish_stroke_on_overlap: {type: boolean, default: false}
 world:
@@ -50,12 +55,15 @@ steps:
       - name: one sheet
         repeat:
           - fallback:
-              - name: long strokes while one sheet at most is past x_thd
+              - name: long strokes while one sheet at most is past x_thd, besides one leaving
                 guard:
                   all:
-                    - sheets_past: &one_at_most
-                        {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
-                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", sheet_spacing_mm: 0.2, gone_margin_mm: 10, strip_width_mm: "${stagger_mm}"}}
+                    - any: &no_overlap
+                        - sheets_past: {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
+                        - all:
+                            - sheets_past: {at_least: 1, at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_sep_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
+                            - sheets_past: {at_most: 2, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
+                    - not: {top_sheet_separated: &seen {sensor: "${sensor}", x_sep_mm: "${x_sep_mm}", sheet_spacing_mm: 0.2, gone_margin_mm: 10, strip_width_mm: "${stagger_mm}"}}
                 steps:
                   - do: feed
                     with:
@@ -66,7 +74,7 @@ steps:
               - name: return until one remains
                 repeat:
                   - do: return
-                until: {sheets_past: *one_at_most}
+                until: {any: *no_overlap}
                 max_iterations: 200
         until: {top_sheet_separated: *seen}
         max_iterations: 200
