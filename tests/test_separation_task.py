@@ -33,13 +33,12 @@ def test_one_card_separated_singly_by_the_yaml_routine():
 
 
 @pytest.mark.slow
-def test_the_fast_routine_does_not_return_the_sheet_after_one_leaving():
-    """Seed 9: the 4th card is past x_sep, dropping, when the 5th passes x_thd. Counted as an
-    overlap, that started a return stroke on the 5th card, now the top one with nothing in
-    front of its edge: the return tip hooked the edge and levered it and the cards behind off
-    the face (ERROR: they tumbled over one another). A sheet leaving past x_sep is not an
-    overlap."""
+def test_the_fast_routine_separates_seed_9_singly():
+    """Seed 9 of the §6.2 routine ended SUCCESS with 4 singles and a '5-card bundle' by ground
+    truth: cards levered off the face by a return, two falling off the floor, three tipped and
+    counted out though they stood up again. Now its seven cards leave one by one."""
     result = run(TASKS[1], seed=9)
     assert result["status"] == "SUCCESS", result["reason"]
     truth = result["truth"]
+    assert truth["success"] is True
     assert truth["sheets_separated"] == 7 and truth["double_feeds"] == 0, truth["bundles"]
