@@ -30,3 +30,15 @@ def test_one_card_separated_singly_by_the_yaml_routine():
     assert measured["feed_ops"] >= 3
     assert measured["sheets_seen_separated"] == 1
     assert "sheets_separated" not in measured and "feed_ops" not in truth
+
+
+@pytest.mark.slow
+def test_the_fast_routine_separates_seed_9_singly():
+    """Seed 9 of the §6.2 routine ended SUCCESS with 4 singles and a '5-card bundle' by ground
+    truth: cards levered off the face by a return, two falling off the floor, three tipped and
+    counted out though they stood up again. Now its seven cards leave one by one."""
+    result = run(TASKS[1], seed=9)
+    assert result["status"] == "SUCCESS", result["reason"]
+    truth = result["truth"]
+    assert truth["success"] is True
+    assert truth["sheets_separated"] == 7 and truth["double_feeds"] == 0, truth["bundles"]

@@ -20,6 +20,8 @@ from paperhand.robots import senoo_hand
 CARD_CONTYPE = 'contype="2" conaffinity="1"'
 CASE_CONTYPE = 'contype="1" conaffinity="2"'
 UPPER_WALL_FROM_Z = 0.032
+FLOOR_TOP_Z = 0.0
+"""Height of the case floor's top face, on which the cards stand."""
 DAMPRATIO = 3.0
 """Contact damping ratio (solref's second number)."""
 
@@ -138,11 +140,14 @@ class Follower:
     """N/m."""
     damping: float
     """N·s/m."""
+    back_travel: float
+    """m the plate can be pushed back from where it starts, before its stop."""
     mass: float = 0.02
 
     def joint(self, travel: float) -> str:
         return (
-            f'<joint name="follower" type="slide" axis="0 1 0" range="-0.001 {travel:.6g}" '
+            f'<joint name="follower" type="slide" axis="0 1 0" '
+            f'range="{-self.back_travel:.6g} {travel:.6g}" '
             f'stiffness="{self.rate:.6g}" springref="{self.force / self.rate:.6g}" '
             f'damping="{self.damping:.6g}" armature="0"/>'
         )
@@ -234,7 +239,7 @@ def _case(g: StackGeometry, quat: str, case_friction: float, follower: Follower 
     side_pos[2] = 0.03
     floor_from, floor_to = back_rear - 0.02, g.leading_d + g.floor_overhang
     floor_pos = 0.5 * (floor_from + floor_to) * g.d + (g.face_n - 0.01) * g.n
-    floor_pos[2] = -0.005
+    floor_pos[2] = FLOOR_TOP_Z - 0.005
     backdrop = (g.face_n - 0.09) * g.n + np.array([0.0, 0.0, 0.05])
     yaw_quat = f"{np.cos(g.line_yaw / 2):.6g} 0 0 {np.sin(g.line_yaw / 2):.6g}"
     return f"""
