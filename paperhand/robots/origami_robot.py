@@ -99,12 +99,7 @@ class DualArmRobot(HandArm):
             f: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, dual_arm.tip_site(f))
             for f in dual_arm.FINGERTIPS
         }
-        self._ik = {
-            f.name: DampedGaussNewton(model, dual_arm.tip_site(f.name),
-                                      dual_arm.finger_joint_names(f))
-            for arm in dual_arm.ARMS
-            for f in arm.fingers
-        }
+        self._ik = self._make_ik(model)
         self._rest_offset = self._rest_offsets()
         self._targets: dict[str, np.ndarray] = {}
         self._finger_q: dict[str, np.ndarray] = {}
@@ -324,6 +319,29 @@ class DualArmRobot(HandArm):
                 mujoco.mjtWarning.mjWARN_BADQACC
             ].number:
                 raise RobotFault("simulation diverged", self.time_s)
+
+    def rebind(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Carry on in a new model of the same robot (the world refined its sheet): joint,
+        actuator, sensor, site and geom addresses must be the same; the IK and the cameras'
+        renderers are rebuilt on it, and every command, reference and impedance carries on."""
+        for joint, adr in self._qpos.items():
+            if model.jnt_qposadr[model.joint(joint).id] != adr:
+                raise RobotError(f"joint {joint} moved in the new model")
+        for site in self._tip_site.values():
+            if model.site(site).name != self.model.site(site).name:
+                raise RobotError("the fingertip sites moved in the new model")
+        self.close()
+        self.model, self.data = model, data
+        self._ik = self._make_ik(model)
+
+    @staticmethod
+    def _make_ik(model: mujoco.MjModel) -> dict[str, DampedGaussNewton]:
+        return {
+            f.name: DampedGaussNewton(model, dual_arm.tip_site(f.name),
+                                      dual_arm.finger_joint_names(f))
+            for arm in dual_arm.ARMS
+            for f in arm.fingers
+        }
 
     def close(self) -> None:
         for renderer in self._renderers.values():

@@ -92,7 +92,7 @@ class LayerOrder:
         side = line.side(rest)
         inside = np.zeros(len(rest), dtype=bool)
         inside[interior] = True
-        self.rest = rest
+        self.line, self.rest = line, rest
         self.moving = np.flatnonzero((side > spacing_m) & inside)
         fixed = (side[triangles] < -spacing_m) & inside[triangles]
         self.triangles = triangles[fixed.all(axis=1)]
@@ -102,6 +102,15 @@ class LayerOrder:
         self.least_gap_m = float("inf")
         self.first_crossed_s = float("nan")
         self.deepest: tuple[float, np.ndarray] | None = None
+
+    def carried_to(self, rest: np.ndarray, triangles: np.ndarray, interior: np.ndarray,
+                   spacing_m: float) -> LayerOrder:
+        """The same watch, with what it has seen so far, on a sheet with a new mesh."""
+        watch = LayerOrder(self.line, rest, triangles, interior, spacing_m, self.low_m)
+        watch.checks, watch.crossed_checks = self.checks, self.crossed_checks
+        watch.least_gap_m, watch.first_crossed_s = self.least_gap_m, self.first_crossed_s
+        watch.deepest = self.deepest
+        return watch
 
     def check(self, vertices: np.ndarray, time_s: float = float("nan")) -> None:
         self.checks += 1

@@ -84,6 +84,14 @@ class PinchModel:
         self._closing: dict[str, tuple[float, np.ndarray, np.ndarray]] = {}
         self.events: list[tuple[float, str, str]] = []
 
+    def carried_to(self, model: mujoco.MjModel, corner_vertices: dict[str, int]) -> PinchModel:
+        """The same pinch, holding what it holds, in a model whose sheet has a new mesh (its
+        equalities' anchors carry over with the model's ``eq_data``)."""
+        pinch = PinchModel(model, self.flex_id, corner_vertices, self.tip_geoms, self.rule)
+        pinch.closed, pinch.holding = set(self.closed), dict(self.holding)
+        pinch._closing, pinch.events = dict(self._closing), list(self.events)
+        return pinch
+
     def command(self, fingertip: str, closed: bool, data: mujoco.MjData) -> None:
         if closed:
             self.closed.add(fingertip)
