@@ -20,6 +20,7 @@ from paperhand.robots.origami_robot import CameraSpec, DualArmRobot
 from paperhand.sheet import SheetSpec
 from paperhand.world.base import SimWorld, WorldParamError, WorldSpec, check_points, register_world
 from paperhand.world.crease import CreaseModel, CreaseRule
+from paperhand.world.crease_estimate import estimate_crease
 from paperhand.world.fold_truth import FoldLine, LayerOrder, crease_report, fixed_part_drift_mm
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
@@ -29,11 +30,15 @@ from paperhand.world.paper_sheet import (
     sheet_body,
 )
 from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
+from paperhand.world.remesh import carry_over
+from paperhand.world.row_mesh import rows_along
 from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 TABLE_HALF_M = 0.35
 LAYER_CHECK_STEPS = 10
 """Ground truth checks the layers' order every this many physics steps (10 ms)."""
+REFINE_SPREAD_M = 0.002
+"""The folded vertices' crease bisectors must agree within this for the mesh to be refined."""
 CAMERA = "overhead"
 TABLE_MATERIAL = '<material name="table" rgba="0.25 0.27 0.3 1" specular="0" shininess="0"/>'
 """A matte dark mat, as under a real origami robot: with MuJoCo's default specular the light
@@ -66,6 +71,11 @@ class OrigamiParams(Params):
     )
     solver_iterations: int = Field(
         100, ge=1, le=100, description="most Newton iterations a step may take"
+    )
+    refine_mesh: bool = Field(
+        True, description="where the paper is first pressed while bent sharp, over a part "
+        "folded onto the sheet, re-mesh the sheet with rows of edges along the crease that "
+        "part implies (paper on a mesh bends tight only along its edges)"
     )
     impratio: float = Field(10.0, ge=1, le=100, description="friction-to-normal impedance "
                             "ratio (elliptic cones): higher lets less paper creep under a pin")
@@ -101,33 +111,19 @@ class OrigamiWorld(SimWorld):
         self.yaw = np.radians(rng.uniform(-params.rotation_jitter_deg, params.rotation_jitter_deg))
         paper_mu = float(rng.uniform(*params.paper_friction))
         table_mu = float(rng.uniform(*params.table_friction))
-        size = np.array(sheet.size_mm) / 1000.0
+        self.size_m = (sheet.size_mm[0] / 1000.0, sheet.size_mm[1] / 1000.0)
         rotation = _rot2(self.yaw)
-        origin = np.r_[self.offset - rotation @ (size / 2), 0.0002]
-        self.mesh = lattice(tuple(size), params.mesh_spacing_mm / 1000.0)
-        self.rest_points = self.mesh.points
-        self.point_weights = {name: self.mesh.locate(sheet.point(name)) for name in sheet.points}
-        corners = {
-            n: int(np.argmin(np.linalg.norm(self.rest_points[:, :2] - sheet.point(n), axis=1)))
-            for n in sheet.points if _is_corner(sheet, n)
-        }
-        model_xml = _scene_xml(params, sheet, origin, self.yaw, paper_mu, table_mu, corners,
-                               self.mesh)
-        self.model = mujoco.MjModel.from_xml_string(model_xml)
-        self.model.vis.quality.offsamples = 0
-        paint_markers(self.model, sheet)
+        origin = np.r_[self.offset - rotation @ (np.array(self.size_m) / 2), 0.0002]
+        self.sheet_to_world = np.block([[rotation, origin[:2, None]], [np.zeros((1, 2)), 1.0]])
+        self._materials = (origin, paper_mu, table_mu)
+        self._use_mesh(lattice(self.size_m, params.mesh_spacing_mm / 1000.0))
+        self.model = self._compile()
         self.data = mujoco.MjData(self.model)
         self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
         self.vert0 = int(self.model.flex_vertadr[self.flex_id])
-        finger_geoms = {
-            mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
-            for f in dual_arm.FINGERTIPS
-        }
-        self.crease = CreaseModel(
-            self.model, self.flex_id, finger_geoms,
-            CreaseRule(angle_deg=params.crease_angle_deg, force_n=params.crease_force_n,
-                       hold_s=params.crease_hold_s),
-        )
+        self.crease = self._crease_model()
+        self.refined: dict[str, float] = {}
+        self.refine_waits: list[tuple[float, str]] = []
         w, h = params.camera_size_px
         camera = CameraSpec(CAMERA, w, h, params.depth_noise_mm / 1000.0, params.rgb_noise)
         self._robot = DualArmRobot(
@@ -137,7 +133,7 @@ class OrigamiWorld(SimWorld):
         self.pinch = PinchModel(
             self.model,
             self.flex_id,
-            {n: self.vert0 + v for n, v in corners.items()},
+            {n: self.vert0 + v for n, v in self.corners.items()},
             {f: mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
              for f in ("m1", "m2")},
             PinchRule(),
@@ -145,11 +141,85 @@ class OrigamiWorld(SimWorld):
         for _ in range(200):
             mujoco.mj_step(self.model, self.data)
         self.start_positions = self._vertices().copy()
-        xy, edge = self.rest_points[:, :2], 1e-6
-        interior = np.flatnonzero(((xy > edge) & (xy < size - edge)).all(axis=1))
         self.layers = LayerOrder(self._fold_line(), self.rest_points, self.mesh.triangles,
-                                 interior, params.mesh_spacing_mm / 1000.0)
+                                 self._interior(), params.mesh_spacing_mm / 1000.0)
         self._steps = 0
+
+    def _use_mesh(self, mesh: SheetMesh) -> None:
+        self.mesh = mesh
+        self.rest_points = mesh.points
+        self.point_weights = {n: mesh.locate(self.sheet.point(n)) for n in self.sheet.points}
+        self.corners = {
+            n: int(np.argmin(np.linalg.norm(mesh.points[:, :2] - self.sheet.point(n), axis=1)))
+            for n in self.sheet.points if _is_corner(self.sheet, n)
+        }
+
+    def _compile(self) -> mujoco.MjModel:
+        origin, paper_mu, table_mu = self._materials
+        model = mujoco.MjModel.from_xml_string(_scene_xml(
+            self.params, self.sheet, origin, self.yaw, paper_mu, table_mu, self.corners,
+            self.mesh,
+        ))
+        model.vis.quality.offsamples = 0
+        paint_markers(model, self.sheet)
+        return model
+
+    def _crease_model(self) -> CreaseModel:
+        finger_geoms = {
+            mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
+            for f in dual_arm.FINGERTIPS
+        }
+        p = self.params
+        return CreaseModel(
+            self.model, self.flex_id, finger_geoms,
+            CreaseRule(angle_deg=p.crease_angle_deg, force_n=p.crease_force_n,
+                       hold_s=p.crease_hold_s),
+        )
+
+    def _interior(self) -> np.ndarray:
+        xy, edge = self.rest_points[:, :2], 1e-6
+        return np.flatnonzero(((xy > edge) & (xy < np.array(self.size_m) - edge)).all(axis=1))
+
+    def _refine_mesh(self) -> None:
+        """Once, when the crease rule first finds the paper pressed while bent sharp and no
+        edge has creased yet: re-mesh the sheet with rows along the crease that the part
+        folded onto the sheet implies (:mod:`paperhand.world.crease_estimate`), and carry the
+        simulation over onto it (:mod:`paperhand.world.remesh`). Where nothing lies folded on
+        the sheet yet, it waits for the next such press."""
+        estimate = estimate_crease(self.mesh, self.sheet_to_world, self._vertices())
+        if estimate is None or estimate.spread_m > REFINE_SPREAD_M:
+            why = ("nothing lies folded on the sheet" if estimate is None else
+                   f"the folded vertices disagree by {estimate.spread_m * 1000:.1f} mm")
+            if len(self.refine_waits) < 10 and why not in [w for _, w in self.refine_waits]:
+                self.refine_waits.append((float(self.data.time), why))
+            return
+        old = (self.model, self.data, self.flex_id, self.mesh)
+        old_mesh, old_start = self.mesh, self.start_positions
+        spacing = self.params.mesh_spacing_mm / 1000.0
+        self._use_mesh(rows_along(self.size_m, spacing, estimate.point, estimate.direction))
+        self.model = self._compile()
+        self.data = mujoco.MjData(self.model)
+        self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
+        self.vert0 = int(self.model.flex_vertadr[self.flex_id])
+        carry_over(old, (self.model, self.data, self.flex_id, self.mesh))
+        self.start_positions = np.array([
+            w @ old_start[ids] for ids, w in (old_mesh.locate(p) for p in self.mesh.points[:, :2])
+        ])
+        self.crease = self._crease_model()
+        self.pinch = self.pinch.carried_to(
+            self.model, {n: self.vert0 + v for n, v in self.corners.items()}
+        )
+        self.layers = self.layers.carried_to(self.rest_points, self.mesh.triangles,
+                                             self._interior(), spacing)
+        self._robot.rebind(self.model, self.data)
+        line = self._fold_line()
+        self.refined = {
+            "time_s": float(self.data.time),
+            "folded_vertices": estimate.folded_vertices,
+            "row_from_fold_line_mm": float(abs(line.side(estimate.point[None])[0]) * 1000),
+            "row_angle_to_fold_line_deg": float(np.degrees(np.arccos(min(1.0, abs(
+                float(estimate.direction @ np.array([-line.normal[1], line.normal[0]]))))))),
+        }
 
     @property
     def robot(self) -> HandArm:
@@ -164,6 +234,10 @@ class OrigamiWorld(SimWorld):
 
     def _after_step(self, data: mujoco.MjData) -> None:
         self.crease.after_step(data)
+        if (self.params.refine_mesh and not self.refined and not self.crease.state.creased_at
+                and self.crease.state.pressed_since):
+            self._refine_mesh()
+            data = self.data
         self.pinch.after_step(data)
         x = self._vertices()
         self._steps += 1
@@ -184,8 +258,7 @@ class OrigamiWorld(SimWorld):
 
     def _fold_line(self) -> FoldLine:
         bring, onto = self.params.fold
-        size = (self.sheet.size_mm[0] / 1000.0, self.sheet.size_mm[1] / 1000.0)
-        return FoldLine.between(self.sheet.point(bring), self.sheet.point(onto), size)
+        return FoldLine.between(self.sheet.point(bring), self.sheet.point(onto), self.size_m)
 
     def metrics(self) -> dict[str, Any]:
         bring, onto = self.params.fold
@@ -205,6 +278,9 @@ class OrigamiWorld(SimWorld):
             "sheet_offset_mm": [float(v * 1000) for v in self.offset],
             "crease_times_s": sorted(round(t, 3) for t in self.crease.state.creased_at.values()),
             "pinch_events": [f"{t:.3f} {f} {e}" for t, f, e in self.pinch.events],
+            "mesh_vertices": len(self.rest_points),
+            "mesh_refined": self.refined or None,
+            "mesh_refine_waits": [f"{t:.3f} {why}" for t, why in self.refine_waits],
         }
 
     def truth_check(self, condition: str, params: Params) -> bool | None:
