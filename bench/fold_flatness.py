@@ -10,8 +10,9 @@ two layers and their nose were pressed: two flat layers put its underside 0.8 mm
 also gives the highest paper under the plate, and how far from the fold line it lies on the flat
 sheet and now (negative: on A's side).
 
-    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned rows cut]
+    python bench/fold_flatness.py [--meshes grid grid-across lattice aligned rows cut refined]
                                   [--plate-n 2.9] [--spacing-mm 10] [--turn-deg 0]
+                                  [--offset-mm 0]
 
 Meshes:
 - ``grid``: square cells each split along their B-D diagonal, so the fold line and every line
@@ -24,7 +25,12 @@ Meshes:
 - ``rows``: the turned lattice with every row cut through to the outline (``--snap-mm``);
 - ``cut``: the lattice with the B-D diagonal cut into it (triangles it crosses split along it;
   vertices within ``--snap-mm`` of it count as on it, so no sliver forms), so the fold line
-  alone lies on mesh edges.
+  alone lies on mesh edges;
+- ``refined``: the world's lattice, re-meshed as the origami world does where the paper is
+  first pressed while bent: once C lies on A, rows along the crease that C's place implies
+  (`crease_estimate`, `row_mesh.rows_along`), the simulation carried over (`remesh`); the
+  row ``--offset-mm`` farther toward C than that, to show how near the paper's crease the row
+  must lie.
 
 No crease forms (nothing presses one edge hard enough), so this measures the mesh alone: a
 paper loop squashed flat rolls its nose across the sheet to the fold line, and bends tight only
@@ -46,7 +52,10 @@ import numpy as np
 
 from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
 from paperhand.sheet import SheetSpec
+from paperhand.world.crease_estimate import estimate_crease
 from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.remesh import carry_over
+from paperhand.world.row_mesh import rows_along
 from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 SIDE_M = 0.15
@@ -178,17 +187,25 @@ def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
     </equality></mujoco>"""
 
 
-def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
-    corner = {name: int(np.argmin(np.linalg.norm(mesh.points[:, :2] - xy, axis=1)))
-              for name, xy in (("A", (0.0, 0.0)), ("C", (SIDE_M, SIDE_M)))}
+def _corners(mesh: SheetMesh) -> dict[str, int]:
+    return {name: int(np.argmin(np.linalg.norm(mesh.points[:, :2] - xy, axis=1)))
+            for name, xy in (("A", (0.0, 0.0)), ("C", (SIDE_M, SIDE_M)))}
+
+
+def _compile(mesh: SheetMesh, plate_n: float) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    corner = _corners(mesh)
     model = mujoco.MjModel.from_xml_string(scene(mesh, corner["C"], corner["A"], plate_n / 9.81))
-    data = mujoco.MjData(model)
-    lift, lift_dof = model.joint("lift").qposadr[0], model.joint("lift").dofadr[0]
-    plate = model.body("plate").id
-    vertices = data.flexvert_xpos
+    return model, mujoco.MjData(model)
+
+
+def press(mesh: SheetMesh, plate_n: float, refine_offset_m: float | None = None,
+          spacing_m: float = 0.01) -> dict[str, float]:
+    model, data = _compile(mesh, plate_n)
     start = time.perf_counter()
+    refined: dict[str, float] = {}
 
     def steps(count: int, plate_up: bool = True) -> None:
+        lift, lift_dof = model.joint("lift").qposadr[0], model.joint("lift").dofadr[0]
         for _ in range(count):
             if plate_up:
                 data.qpos[lift], data.qvel[lift_dof] = 0.15, 0.0
@@ -206,6 +223,26 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
     for k in range(1, 501):
         data.mocap_pos[0] = lowered_from + (np.array([0.0, 0.0, LAYERS_M]) - lowered_from) * k / 500
         steps(1)
+    if refine_offset_m is not None:
+        estimate = estimate_crease(mesh, np.eye(3), data.flexvert_xpos.copy())
+        if estimate is None:
+            raise SystemExit("nothing lies folded on the sheet: no crease to refine along")
+        normal = np.array([-estimate.direction[1], estimate.direction[0]])
+        through = estimate.point + normal * refine_offset_m * np.sign(normal @ ACROSS)
+        old = (model, data, 0, mesh)
+        mesh = rows_along((SIDE_M, SIDE_M), spacing_m, through, estimate.direction)
+        model, data = _compile(mesh, plate_n)
+        carry_over(old, (model, data, 0, mesh))
+        refined = {
+            "row_from_fold_line_mm": round(float((through - MIDDLE) @ ACROSS) * 1000, 2),
+            "row_angle_to_fold_deg": round(float(np.degrees(np.arccos(
+                abs(estimate.direction @ np.array([1.0, -1.0]) / np.sqrt(2))))), 3),
+            "refined_vertices": len(mesh.points),
+        }
+    corner = _corners(mesh)
+    vertices = data.flexvert_xpos
+    lift, lift_dof = model.joint("lift").qposadr[0], model.joint("lift").dofadr[0]
+    plate = model.body("plate").id
     band = np.abs((mesh.points[:, :2] - MIDDLE) @ ACROSS) < 0.015
     loop_mm = float(vertices[band, 2].max() * 1000)
     data.qpos[lift], data.qvel[lift_dof] = 0.08, 0.0
@@ -225,22 +262,25 @@ def press(mesh: SheetMesh, plate_n: float) -> dict[str, float]:
             "from_fold_line_flat_mm": round(float((mesh.points[top, :2] - MIDDLE) @ ACROSS) * 1000, 1),
             "from_fold_line_now_mm": round(float(now_across[top]) * 1000, 1),
         },
+        **refined,
         "wall_s": round(time.perf_counter() - start, 1),
     }
+
 
 
 def mesh_named(name: str, spacing_m: float, snap_m: float, turn_deg: float) -> SheetMesh:
     if name in ("grid", "grid-across"):
         return grid(round(SIDE_M / spacing_m), along_fold=name == "grid")
-    if name == "lattice":
-        return lattice((SIDE_M, SIDE_M), spacing_m)
     if name == "aligned":
         return aligned(spacing_m, turn_deg)
     if name == "rows":
         return rows_cut(aligned(spacing_m, turn_deg), spacing_m, turn_deg, snap_m)
+    if name in ("lattice", "refined"):
+        return lattice((SIDE_M, SIDE_M), spacing_m)
     if name == "cut":
         return cut(lattice((SIDE_M, SIDE_M), spacing_m), MIDDLE, np.array([1.0, -1.0]), snap_m)
-    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned, rows or cut")
+    raise SystemExit(f"unknown mesh {name!r}: expected grid, grid-across, lattice, aligned, rows, "
+                     "cut or refined")
 
 
 def main() -> None:
@@ -251,11 +291,15 @@ def main() -> None:
     parser.add_argument("--plate-n", type=float, default=2.9)
     parser.add_argument("--turn-deg", type=float, default=0.0,
                         help="the aligned lattice's rows this far off the fold line")
+    parser.add_argument("--offset-mm", type=float, default=0.0,
+                        help="the refined mesh's row this far toward C from the crease it found")
     args = parser.parse_args()
     for name in args.meshes:
         mesh = mesh_named(name, args.spacing_mm / 1000, args.snap_mm / 1000, args.turn_deg)
         row = {"mesh": name, "spacing_mm": args.spacing_mm, "plate_n": args.plate_n}
-        print(json.dumps(row | press(mesh, args.plate_n)), flush=True)
+        offset = args.offset_mm / 1000 if name == "refined" else None
+        print(json.dumps(row | press(mesh, args.plate_n, offset, args.spacing_mm / 1000)),
+              flush=True)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,9 @@ reason; and ground truth's verdict and fold metrics.
 
 A task file works as well, so a variant of a primitive's parameters can be measured by writing
 it in YAML. ``--memory PATH`` pickles what the behaviours remember at the end (the corner
-tracker with the frames the success check judged), to study the judge on them.
+tracker with the frames the success check judged), to study the judge on them, with the sheet's
+final state by ground truth under ``"sheet_truth"`` (its mesh, vertices, and creased edges with
+their set angles).
 
 ``--mesh grid`` is a diagnosis, never a result: it swaps the world's lattice for 10 mm squares
 split along the B-D diagonal (`bench/fold_flatness.py`), so that every line parallel to a C-A
@@ -105,10 +107,6 @@ def run(
     stop, buffer = world.model.geom("finger_stop").id, np.zeros(6)
     line = world._fold_line()
     along_unit = np.array([-line.normal[1], line.normal[0]])
-    crease = world.crease
-    middles = world.rest_points[crease.edges[crease.interior]][:, :, :2].mean(axis=1)
-    across_edges = (middles - line.mid) @ line.normal
-    along_edges = (middles - line.mid) @ along_unit
     spacing = world.params.mesh_spacing_mm / 1000.0
     gaps, creased, next_sample = [], [], 0.0
     phases: dict[str, dict[str, float]] = {}
@@ -117,11 +115,16 @@ def run(
         if tree.root.status != py_trees.common.Status.RUNNING:
             break
         robot.advance()
+        crease = world.crease  # a new one where the world refined its mesh
+        middles = world.rest_points[crease.edges[crease.interior]][:, :, :2].mean(axis=1)
+        across_edges = (middles - line.mid) @ line.normal
+        along_edges = (middles - line.mid) @ along_unit
         tip = tree.tip()
         phase = phases.setdefault(f"{tip.name}: {tip.feedback_message}" if tip else "",
                                   {"press_s": 0.0, "near_bend_s": 0.0, "on_table_s": 0.0,
                                    "creased": 0})
         newly = len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
+        newly = max(newly, 0)
         if newly:
             phase["creased"] += newly
             creased.append((round(robot.time_s, 2), len(crease.state.creased_at)))
@@ -142,12 +145,17 @@ def run(
         phase["press_s"] += every_s
         phase["near_bend_s"] += every_s * (gaps[-1] < BANDS_MM[1] / 1000.0)
     metrics = {"success": truth_success(world, graph.success), **world.metrics()}
+    crease = world.crease
     final_deg = np.zeros(len(crease.edges))
     final_deg[crease.interior] = crease.fold_angles_deg(world.data)
     set_deg = np.array(list(crease.state.set_deg.values()))
     now_deg = final_deg[list(crease.state.set_deg)]
     if memory_out is not None:
-        memory_out.write_bytes(pickle.dumps(context.memory))
+        sheet_state = {"rest": world.rest_points, "triangles": world.mesh.triangles,
+                       "vertices": world._vertices().copy(), "edges": crease.edges,
+                       "set_deg": dict(crease.state.set_deg),
+                       "creased_at": dict(crease.state.creased_at)}
+        memory_out.write_bytes(pickle.dumps({**context.memory, "sheet_truth": sheet_state}))
     world.close()
     gaps_mm = np.array(gaps) * 1000.0
     return {
@@ -170,7 +178,8 @@ def run(
                      for name, found in phases.items()
                      if found["press_s"] or found["creased"] or found["on_table_s"]},
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
-                                    "crease_span_fraction", "sheet_drift_mm")},
+                                    "crease_span_fraction", "sheet_drift_mm", "mesh_refined",
+                                    "mesh_refine_waits")},
     }
 
 
