@@ -32,7 +32,7 @@ def test_the_valley_fold_is_judged_as_ground_truth_judges_it():
     if "cannot tell" not in reason:
         error = truth["corner_error_3d_mm"]
         assert abs(measured["distance_CA_mm"] - error) <= 2.0 + 0.2 * error, (measured, error)
-    assert "by a finger" not in reason, reason
+    assert "a finger?" not in reason, reason  # nothing stands over a marker at the final look
     assert truth["layer_checks"] > 5000
     assert truth["creased_edges"] >= 1 and truth["stray_creased_edges"] <= 3
     assert truth["sheet_drift_mm"] < 25.0

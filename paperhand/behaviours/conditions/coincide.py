@@ -11,6 +11,8 @@ from paperhand.behaviours.origami_vision import CAMERA, look, tracker
 from paperhand.behaviours.registry import MarkedPoint, condition
 from paperhand.params import Params
 from paperhand.perception.corners import PARTIAL
+from paperhand.perception.fold_model import OCCLUDER_M
+from paperhand.perception.surface import heights_above
 from paperhand.perception.uncovered import cover_offset
 from paperhand.sheet import MARKER_SIDE_MM
 
@@ -47,7 +49,8 @@ class Coincide(Condition[CoincideParams]):
     | two or more of the target's fixed layer | explains the frame puts them; at least the    |
     |                                         | sliver bound (below)                          |
     | fewer than two of the fixed layer       | cannot tell: which of them show               |
-    | less than 60 % of the moving marker     | cannot tell (a finger over it?)               |
+    | less than 60 % of the moving marker     | cannot tell: whether the depth image shows    |
+    |                                         | something standing over it (a finger?)        |
     | a frame no fold explains (> 2 px off)   | cannot tell: which marker                     |
     | a point never seen (whole)              | cannot tell                                   |
 
@@ -69,13 +72,13 @@ class Coincide(Condition[CoincideParams]):
         if lying.stale:
             shown = corners.shown.get(moving, 0.0)
             return False, (f"cannot tell: {moving}'s marker is covered ({shown:.0%} of it "
-                           f"shows, {PARTIAL:.0%} needed; by a finger?)")
+                           f"shows, {PARTIAL:.0%} needed; {self._cover(lying.position)})")
         where = locate(self.context, moving, target)
         if isinstance(where, CannotTell):
             return False, f"cannot tell: {where.reason}"
         if where.moving_shown < PARTIAL:
             return False, (f"cannot tell: {moving}'s marker is covered ({where.moving_shown:.0%} "
-                           f"of it shows, {PARTIAL:.0%} needed; by a finger?)")
+                           f"of it shows, {PARTIAL:.0%} needed; {self._cover(lying.position)})")
         delta = lying.position - where.position
         plane_m = float(np.linalg.norm(delta[:2]))
         height_m = 0.0 if self.params.in_plane else float(delta[2])
@@ -98,3 +101,13 @@ class Coincide(Condition[CoincideParams]):
         self.context.signal(f"distance_{moving}{target}_mm", distance_mm)
         message = f"{moving}–{target} {distance_mm:.2f} mm, limit {self.params.within_mm:g}{note}"
         return distance_mm <= self.params.within_mm, message
+
+    def _cover(self, position: np.ndarray) -> str:
+        """What the depth image shows over where a marker was last seen: something standing
+        over it, or nothing higher than paper (the paper itself folded or curled over it)."""
+        frame = tracker(self.context).frame
+        assert frame is not None
+        over = heights_above(frame, np.asarray(position, float)[None, :2])[0]
+        if np.isfinite(over) and over > position[2] + OCCLUDER_M:
+            return f"something stands {(over - position[2]) * 1000:.0f} mm over it, a finger?"
+        return "nothing stands over it: the paper itself folded or curled over it?"
