@@ -4,7 +4,7 @@ see is "cannot tell", a failure, never a pass."""
 
 import numpy as np
 import pytest
-from folded_frames import SHEET, FrameCamera, Placement, Scene, flat, folded, marker_rgb
+from folded_frames import PAPER, SHEET, FrameCamera, Placement, Scene, flat, folded, marker_rgb
 from py_trees.common import Status
 
 from paperhand.behaviours.conditions.coincide import Coincide, CoincideParams
@@ -202,3 +202,18 @@ def test_a_sheet_that_slid_farther_than_a_fit_reaches_is_fitted_from_where_its_m
     assert holds and _distance(message) < 1.0, message
     holds, message, _ = _judge([flat(), folded(slid, off_mm=(6.0, 0.0))], within_mm=3)
     assert not holds and abs(_distance(message) - 6.0) < 1.5, message
+
+
+@pytest.mark.parametrize(("cover", "said"), [
+    ("finger", "a finger?"), ("paper", "nothing stands over it: the paper itself"),
+])
+def test_a_covered_corner_says_what_covers_it(cover, said):
+    hidden = folded()
+    if cover == "finger":
+        hidden.finger((-65.0, -65.0), (24.0, 24.0), height_mm=20.0)
+    else:
+        box = np.array([[-77.0, -77.0], [-53.0, -77.0], [-53.0, -53.0], [-77.0, -53.0]]) / 1000
+        hidden.add(box, 0.0008, PAPER)
+    holds, message, _ = _judge([flat(), folded(), hidden])  # C last seen lying on A
+    assert not holds and message.startswith("cannot tell: C's marker is covered"), message
+    assert said in message, message
