@@ -213,10 +213,11 @@ class OrigamiWorld(SimWorld):
                                              self._interior(), spacing)
         self._robot.rebind(self.model, self.data)
         line = self._fold_line()
+        across = np.array([-estimate.direction[1], estimate.direction[0]])
         self.refined = {
             "time_s": float(self.data.time),
             "folded_vertices": estimate.folded_vertices,
-            "row_from_fold_line_mm": float(abs(line.side(estimate.point[None])[0]) * 1000),
+            "row_from_fold_line_mm": float(abs((line.mid - estimate.point) @ across) * 1000),
             "row_angle_to_fold_line_deg": float(np.degrees(np.arccos(min(1.0, abs(
                 float(estimate.direction @ np.array([-line.normal[1], line.normal[0]]))))))),
         }
