@@ -34,5 +34,7 @@ def test_the_valley_fold_is_judged_as_ground_truth_judges_it():
         assert abs(measured["distance_CA_mm"] - error) <= 2.0 + 0.2 * error, (measured, error)
     assert "a finger?" not in reason, reason  # nothing stands over a marker at the final look
     assert truth["layer_checks"] > 5000
+    assert truth["mesh_refined"] is not None, truth["mesh_refine_waits"]  # rows along the fold
+    assert truth["mesh_refined"]["row_angle_to_fold_line_deg"] < 2.0
     assert truth["creased_edges"] >= 1 and truth["stray_creased_edges"] <= 3
     assert truth["sheet_drift_mm"] < 25.0
