@@ -327,9 +327,16 @@ class DualArmRobot(HandArm):
         for joint, adr in self._qpos.items():
             if model.jnt_qposadr[model.joint(joint).id] != adr:
                 raise RobotError(f"joint {joint} moved in the new model")
-        for site in self._tip_site.values():
-            if model.site(site).name != self.model.site(site).name:
-                raise RobotError("the fingertip sites moved in the new model")
+        same = (
+            all(model.site(i).name == self.model.site(i).name for i in self._tip_site.values())
+            and all(model.geom(i).name == self.model.geom(i).name for i in self._tip_ids)
+            and all(model.actuator(i).name == self.model.actuator(i).name
+                    for i in self._actuator.values())
+            and np.array_equal(model.sensor_adr, self.model.sensor_adr)
+        )
+        if not same:
+            raise RobotError("the robot's sites, geoms, actuators or sensors moved in the new "
+                             "model")
         self.close()
         self.model, self.data = model, data
         self._ik = self._make_ik(model)

@@ -111,6 +111,12 @@ class CreaseModel:
                 presses[elem] += abs(float(self._force[0]))
         return presses
 
+    @property
+    def applied_now(self) -> bool:
+        """Whether the last :meth:`after_step` applied the rule (it does every
+        ``period_steps``), so that its state is of this step."""
+        return self._step % self.rule.period_steps == 0
+
     def after_step(self, data: mujoco.MjData) -> list[int]:
         """Call after every physics step; returns the edges creased now."""
         self._step += 1

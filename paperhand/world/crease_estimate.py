@@ -61,8 +61,11 @@ def rigid_fit(rest: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return rotation, nc - rotation @ rc
 
 
-def _fixed_part(flat: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The rigid motion of the fixed part and every vertex's distance from where it puts it:
+def _fixed_part(
+    flat: np.ndarray, now: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The rigid motion of the fixed part, every vertex's distance from where it puts it, and
+    which vertices are of the fixed part (near the table, within :data:`AGREE_M` of it):
     fitted to the vertices on the table, trimmed to the half that agrees best until all agree,
     then refitted on every vertex near the table that agrees with it."""
     chosen = np.flatnonzero(now[:, 2] < ON_TABLE_M)
@@ -76,7 +79,7 @@ def _fixed_part(flat: np.ndarray, now: np.ndarray) -> tuple[np.ndarray, np.ndarr
     if agree.sum() >= MIN_FIXED:
         rotation, shift = rigid_fit(flat[agree], now[agree, :2])
         miss = np.linalg.norm(flat @ rotation.T + shift - now[:, :2], axis=1)
-    return rotation, shift, miss
+    return rotation, shift, miss, (now[:, 2] < NEAR_TABLE_M) & (miss < AGREE_M)
 
 
 def estimate_crease(
@@ -89,8 +92,7 @@ def estimate_crease(
     flat = rest_xy @ sheet_to_world[:2, :2].T + sheet_to_world[:2, 2]
     if (now[:, 2] < ON_TABLE_M).sum() < MIN_FIXED:
         return None
-    rotation, shift, miss = _fixed_part(flat, now)
-    fixed = (now[:, 2] < NEAR_TABLE_M) & (miss < AGREE_M)
+    rotation, shift, miss, fixed = _fixed_part(flat, now)
     if fixed.sum() < MIN_FIXED:
         return None
     folded, under = [], []

@@ -117,10 +117,7 @@ class OrigamiWorld(SimWorld):
         self.sheet_to_world = np.block([[rotation, origin[:2, None]], [np.zeros((1, 2)), 1.0]])
         self._materials = (origin, paper_mu, table_mu)
         self._use_mesh(lattice(self.size_m, params.mesh_spacing_mm / 1000.0))
-        self.model = self._compile()
-        self.data = mujoco.MjData(self.model)
-        self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
-        self.vert0 = int(self.model.flex_vertadr[self.flex_id])
+        self._compile()
         self.crease = self._crease_model()
         self.refined: dict[str, float] = {}
         self.refine_waits: list[tuple[float, str]] = []
@@ -154,15 +151,18 @@ class OrigamiWorld(SimWorld):
             for n in self.sheet.points if _is_corner(self.sheet, n)
         }
 
-    def _compile(self) -> mujoco.MjModel:
+    def _compile(self) -> None:
+        """A model of the scene on the current mesh, fresh data for it, and the sheet's flex."""
         origin, paper_mu, table_mu = self._materials
-        model = mujoco.MjModel.from_xml_string(_scene_xml(
+        self.model = mujoco.MjModel.from_xml_string(_scene_xml(
             self.params, self.sheet, origin, self.yaw, paper_mu, table_mu, self.corners,
             self.mesh,
         ))
-        model.vis.quality.offsamples = 0
-        paint_markers(model, self.sheet)
-        return model
+        self.model.vis.quality.offsamples = 0
+        paint_markers(self.model, self.sheet)
+        self.data = mujoco.MjData(self.model)
+        self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
+        self.vert0 = int(self.model.flex_vertadr[self.flex_id])
 
     def _crease_model(self) -> CreaseModel:
         finger_geoms = {
@@ -194,17 +194,11 @@ class OrigamiWorld(SimWorld):
                 self.refine_waits.append((float(self.data.time), why))
             return
         old = (self.model, self.data, self.flex_id, self.mesh)
-        old_mesh, old_start = self.mesh, self.start_positions
         spacing = self.params.mesh_spacing_mm / 1000.0
         self._use_mesh(rows_along(self.size_m, spacing, estimate.point, estimate.direction))
-        self.model = self._compile()
-        self.data = mujoco.MjData(self.model)
-        self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
-        self.vert0 = int(self.model.flex_vertadr[self.flex_id])
-        carry_over(old, (self.model, self.data, self.flex_id, self.mesh))
-        self.start_positions = np.array([
-            w @ old_start[ids] for ids, w in (old_mesh.locate(p) for p in self.mesh.points[:, :2])
-        ])
+        self._compile()
+        ids, weights = carry_over(old, (self.model, self.data, self.flex_id, self.mesh))
+        self.start_positions = np.einsum("nk,nkd->nd", weights, self.start_positions[ids])
         self.crease = self._crease_model()
         self.pinch = self.pinch.carried_to(
             self.model, {n: self.vert0 + v for n, v in self.corners.items()}
@@ -235,8 +229,8 @@ class OrigamiWorld(SimWorld):
 
     def _after_step(self, data: mujoco.MjData) -> None:
         self.crease.after_step(data)
-        if (self.params.refine_mesh and not self.refined and not self.crease.state.creased_at
-                and self.crease.state.pressed_since):
+        if (self.params.refine_mesh and not self.refined and self.crease.applied_now
+                and not self.crease.state.creased_at and self.crease.state.pressed_since):
             self._refine_mesh()
             data = self.data
         self.pinch.after_step(data)

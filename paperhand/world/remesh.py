@@ -48,11 +48,19 @@ def first_flex_joint(model: mujoco.MjModel, flex_id: int) -> int:
     return int(model.body_jntadr[model.flex_vertbodyid[start : start + count]].min())
 
 
+def interpolation(old_mesh: SheetMesh, points_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For each flat-sheet point, the old mesh's triangle that holds it: its vertex indices and
+    the point's barycentric weights (both points × 3)."""
+    located = [old_mesh.locate(p) for p in points_xy]
+    return np.array([ids for ids, _ in located]), np.array([w for _, w in located])
+
+
 def carry_over(
     old: tuple[mujoco.MjModel, mujoco.MjData, int, SheetMesh],
     new: tuple[mujoco.MjModel, mujoco.MjData, int, SheetMesh],
-) -> None:
-    """Write the state of ``old`` (model, data, flex id, mesh) into ``new``'s data."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """Write the state of ``old`` (model, data, flex id, mesh) into ``new``'s data; returns
+    the :func:`interpolation` it used, to carry other per-vertex values over the same way."""
     old_model, old_data, old_flex, old_mesh = old
     model, data, flex, mesh = new
     kept = first_flex_joint(old_model, old_flex)
@@ -69,14 +77,15 @@ def carry_over(
     data.eq_active[:] = old_data.eq_active
     model.eq_data[:] = old_model.eq_data
     positions, velocities = vertex_states(old_model, old_data, old_flex)
+    ids, weights = interpolation(old_mesh, mesh.points[:, :2])
     mujoco.mj_kinematics(model, data)
     start, count = model.flex_vertadr[flex], model.flex_vertnum[flex]
     for i, body in enumerate(model.flex_vertbodyid[start : start + count]):
-        ids, weights = old_mesh.locate(mesh.points[i, :2])
         joint = model.body_jntadr[body]
         axes = data.xaxis[joint : joint + 3]
         q, dof = model.jnt_qposadr[joint], model.jnt_dofadr[joint]
         rest = data.xpos[body] - axes.T @ data.qpos[q : q + 3]
-        data.qpos[q : q + 3] = axes @ (weights @ positions[ids] - rest)
-        data.qvel[dof : dof + 3] = axes @ (weights @ velocities[ids])
+        data.qpos[q : q + 3] = axes @ (weights[i] @ positions[ids[i]] - rest)
+        data.qvel[dof : dof + 3] = axes @ (weights[i] @ velocities[ids[i]])
     mujoco.mj_forward(model, data)
+    return ids, weights
