@@ -95,6 +95,23 @@ def test_crease_needs_both_a_sharp_bend_and_a_press(finger_z, mass_kg, from_fold
         assert not creased
 
 
+@pytest.mark.parametrize("edge_share, beside_the_fold", [(1 / 3, True), (1.0, False)])
+def test_on_a_mesh_along_the_fold_only_its_row_creases(edge_share, beside_the_fold):
+    """The fold lies on a row of edges, as on the mesh the world refines along a crease. A
+    rule that lets an edge share the bend with its neighbours (a third, as where the fold
+    crosses a lattice) also creases an edge beside the row that the press bends; one that asks
+    the edge to carry the bend itself creases the row alone."""
+    model, data, crease = _scene(0.0066, PRESS_KG)
+    crease.rule = CreaseRule(period_steps=1, edge_share=edge_share)
+    _fold_in_half(data)
+    for _ in range(150):
+        mujoco.mj_step(model, data)
+        crease.after_step(data)
+    creased = set(crease.creased_edges())
+    assert creased & _midline_edges(crease)
+    assert bool(creased - _midline_edges(crease)) == beside_the_fold
+
+
 def _press_and_lift(model: mujoco.MjModel, data: mujoco.MjData, crease: CreaseModel,
                     *, free_hinge: bool) -> None:
     """Fold in half, crease the whole line under the bar, then take the bar away. With

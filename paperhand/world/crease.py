@@ -40,6 +40,8 @@ class CreaseRule:
     hold_s: float = 0.05
     period_steps: int = 5
     sharpen_deg: float = 2.0
+    edge_share: float = 1 / 3
+    """The edge itself must be bent over this share of ``angle_deg``."""
 
 
 @dataclass
@@ -127,7 +129,7 @@ class CreaseModel:
         angle_deg = np.zeros(len(self.edges))
         if presses.sum() >= self.rule.force_n:
             angle_deg[self.interior] = self.fold_angles_deg(data)
-            bent = np.flatnonzero(angle_deg > self.rule.angle_deg / 3)
+            bent = np.flatnonzero(angle_deg > self.rule.angle_deg * self.rule.edge_share)
             pressed_bent = [int(e) for e in bent
                             if presses[self.around[e]].sum() >= self.rule.force_n]
             if pressed_bent:

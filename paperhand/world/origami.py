@@ -91,6 +91,11 @@ class OrigamiParams(Params):
         1.0, gt=0, description="crease rule: finger force on the triangles around a bent edge"
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
+    crease_row_share: float = Field(
+        1 / 3, gt=0, le=1, description="crease rule on the refined mesh: the share of "
+        "crease_angle_deg the edge itself must be bent (its rows run along the crease, so the "
+        "bend lies on one row; on the lattice a zigzag of edges shares it, hence a third)"
+    )
     fold: tuple[PointName, PointName] = Field(
         description="the point the evaluated fold brings and the point it brings it onto, e.g. "
         "[C, A]: ground truth reports their distance, the crease against their perpendicular "
@@ -164,7 +169,7 @@ class OrigamiWorld(SimWorld):
         self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
         self.vert0 = int(self.model.flex_vertadr[self.flex_id])
 
-    def _crease_model(self) -> CreaseModel:
+    def _crease_model(self, edge_share: float = 1 / 3) -> CreaseModel:
         finger_geoms = {
             mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
             for f in dual_arm.FINGERTIPS
@@ -173,7 +178,7 @@ class OrigamiWorld(SimWorld):
         return CreaseModel(
             self.model, self.flex_id, finger_geoms,
             CreaseRule(angle_deg=p.crease_angle_deg, force_n=p.crease_force_n,
-                       hold_s=p.crease_hold_s),
+                       hold_s=p.crease_hold_s, edge_share=edge_share),
         )
 
     def _interior(self) -> np.ndarray:
@@ -199,7 +204,7 @@ class OrigamiWorld(SimWorld):
         self._compile()
         ids, weights = carry_over(old, (self.model, self.data, self.flex_id, self.mesh))
         self.start_positions = np.einsum("nk,nkd->nd", weights, self.start_positions[ids])
-        self.crease = self._crease_model()
+        self.crease = self._crease_model(self.params.crease_row_share)
         self.pinch = self.pinch.carried_to(
             self.model, {n: self.vert0 + v for n, v in self.corners.items()}
         )
