@@ -260,9 +260,12 @@ class ApplyFold(ScriptedPrimitive):
         the final look: left over the crease's middle, the nail's finger reached across D's
         marker and the judge could not tell where A was (seed 1)."""
         pins = [HOLD, SECOND_HOLD] + ([CORNER_HOLD] if self.params.corner_pin_mm else [])
+        self.feedback_message = "letting go: the pins lift"
         yield from self._lift(*pins)
         yield from self.wait(0.5)
+        self.feedback_message = "letting go: the nail lifts"
         yield from self._lift(PRESS)
+        self.feedback_message = "letting go: the hands leave the sheet"
         yield from self._clear_of_sheet(geometry, pins)
         yield from self._clear_of_sheet(geometry, [PRESS])
         for tip in [*pins, PRESS]:
