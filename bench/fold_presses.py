@@ -11,8 +11,12 @@ pressing time by the paper's distance from press to bend (within one mesh spacin
 crease rule can act, and farther bands; the nail's first hold by the pinch lies far from the
 line by design), also per phase of the running behaviour with the edges each phase creased
 and how long the nail pressed the table (the finger stop under its surface) instead of paper;
-when edges creased and the creased edges' set and final fold angles; the run's failure
-reason; and ground truth's verdict and fold metrics.
+when edges creased and the creased edges' set and final fold angles; the sheet's shape as each
+phase ends (heights of the part that stays and of the flap, and how far the brought point
+lies from its target) and once more a second after the episode, the sheet left alone; the
+run's failure reason; and ground truth's verdict and fold metrics. ``--trace TEXT`` logs, every
+10 ms of the phases whose name holds TEXT, the nail's and pins' heights and contact forces and
+the sheet's fastest-rising vertex.
 
     python bench/fold_presses.py valley-fold --seed 1
 
@@ -84,6 +88,54 @@ def _on_table(world, nail: int, stop: int, buffer: np.ndarray) -> float:
     return force
 
 
+TRACE_EVERY_S = 0.01
+TRACED_TIPS = ("m1", "g1", "g2")
+
+
+def _tips(world) -> dict[str, list[float]]:
+    """Ground truth of the nail and the pins: centre height (mm) and contact force on the
+    tip (N, z), and the sheet's fastest-rising vertex (rest xy mm, height mm, speed mm/s)."""
+    out: dict[str, list[float]] = {}
+    for tip in TRACED_TIPS:
+        z = world._robot.fingertip_pose(tip).position[2]
+        out[tip] = [round(float(z) * 1000, 2), round(float(world._robot.contact_force(tip)[2]), 2)]
+    velocity = _vertex_velocity_z(world)
+    k = int(np.argmax(velocity))
+    out["rising"] = [*(world.rest_points[k, :2] * 1000).round(1).tolist(),
+                     round(float(world._vertices()[k, 2]) * 1000, 2),
+                     round(float(velocity[k]) * 1000, 1)]
+    return out
+
+
+def _vertex_velocity_z(world) -> np.ndarray:
+    """Vertical speed of every sheet vertex (m/s): each is a body with a slide joint triple."""
+    m, d = world.model, world.data
+    start = m.flex_vertadr[world.flex_id]
+    bodies = m.flex_vertbodyid[start : start + m.flex_vertnum[world.flex_id]]
+    dofs = m.body_dofadr[bodies]
+    return np.where(dofs >= 0, d.qvel[np.maximum(dofs, 0) + 2], 0.0)
+
+
+SETTLE_S = 1.0
+"""After the episode the sheet is left alone this long, to see whether it was still moving."""
+
+
+def _shape(world, line) -> dict[str, list[float]]:
+    """Ground truth of the sheet's shape now: heights (mm; 10th, 50th, 90th percentile) of
+    the part that stays and of the flap, and the bring point's gap to the onto point (mm, in
+    the plane and in 3D)."""
+    z = world._vertices()[:, 2] * 1000.0
+    side = line.side(world.rest_points)
+    bring, onto = world.params.fold
+    gap = world.point_position(bring) - world.point_position(onto)
+    return {
+        "fixed_z_mm": np.percentile(z[side < 0], [10, 50, 90]).round(1).tolist(),
+        "flap_z_mm": np.percentile(z[side > 0], [10, 50, 90]).round(1).tolist(),
+        "gap_mm": [round(float(np.linalg.norm(gap[:2])) * 1000, 1),
+                   round(float(np.linalg.norm(gap)) * 1000, 1)],
+    }
+
+
 def _grid_mesh(size_m: tuple[float, float], spacing_m: float) -> SheetMesh:
     if size_m != (SIDE_M, SIDE_M):
         raise SystemExit(f"--mesh grid needs a {SIDE_M * 1000:g} mm square sheet")
@@ -92,7 +144,7 @@ def _grid_mesh(size_m: tuple[float, float], spacing_m: float) -> SheetMesh:
 
 def run(
     task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
-    memory_out: Path | None = None, mesh: str = "lattice",
+    memory_out: Path | None = None, mesh: str = "lattice", trace: str | None = None,
 ) -> dict[str, object]:
     graph = load(task, {})
     swap = mock.patch.object(origami, "lattice", _grid_mesh) if mesh == "grid" else nullcontext()
@@ -110,6 +162,9 @@ def run(
     spacing = world.params.mesh_spacing_mm / 1000.0
     gaps, creased, next_sample = [], [], 0.0
     phases: dict[str, dict[str, float]] = {}
+    shapes: dict[str, dict[str, list[float]]] = {}
+    traced: list[dict[str, object]] = []
+    next_trace = 0.0
     while robot.time_s < min(graph.timeout_s, sim_s or graph.timeout_s):
         tree.tick()
         if tree.root.status != py_trees.common.Status.RUNNING:
@@ -120,9 +175,15 @@ def run(
         across_edges = (middles - line.mid) @ line.normal
         along_edges = (middles - line.mid) @ along_unit
         tip = tree.tip()
-        phase = phases.setdefault(f"{tip.name}: {tip.feedback_message}" if tip else "",
+        phase_name = f"{tip.name}: {tip.feedback_message}" if tip else ""
+        phase = phases.setdefault(phase_name,
                                   {"press_s": 0.0, "near_bend_s": 0.0, "on_table_s": 0.0,
                                    "creased": 0})
+        shapes[phase_name] = _shape(world, line)
+        if trace and trace in phase_name and robot.time_s >= next_trace:
+            next_trace = robot.time_s + TRACE_EVERY_S
+            traced.append({"t": round(robot.time_s, 3), "phase": phase_name[-30:],
+                           **_shape(world, line), **_tips(world)})
         newly = len(crease.state.creased_at) - (creased[-1][1] if creased else 0)
         newly = max(newly, 0)
         if newly:
@@ -145,6 +206,10 @@ def run(
         phase["press_s"] += every_s
         phase["near_bend_s"] += every_s * (gaps[-1] < BANDS_MM[1] / 1000.0)
     metrics = {"success": truth_success(world, graph.success), **world.metrics()}
+    end_s = robot.time_s
+    while robot.time_s < end_s + SETTLE_S:
+        robot.advance()
+    shapes[f"{SETTLE_S:g} s after the end, untouched"] = _shape(world, line)
     crease = world.crease
     final_deg = np.zeros(len(crease.edges))
     final_deg[crease.interior] = crease.fold_angles_deg(world.data)
@@ -177,6 +242,8 @@ def run(
         "by_phase": {name: {k: round(v, 2) for k, v in found.items()}
                      for name, found in phases.items()
                      if found["press_s"] or found["creased"] or found["on_table_s"]},
+        "shape_at_phase_end": shapes,
+        **({"trace": traced} if trace else {}),
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
                                     "crease_span_fraction", "sheet_drift_mm", "mesh_refined",
                                     "mesh_refine_waits")},
@@ -192,11 +259,13 @@ def main() -> None:
     parser.add_argument("--sim-s", type=float, help="stop after this much simulated time")
     parser.add_argument("--memory", type=Path, help="pickle what the behaviours remember at "
                         "the end (the corner tracker and its frames) here")
+    parser.add_argument("--trace", help="every 10 ms of the phases whose name holds this, "
+                        "log the nail's and pins' heights and forces and the sheet's shape")
     parser.add_argument("--mesh", choices=("lattice", "grid"), default="lattice",
                         help="grid: a diagnosis on a mesh with lines along the fold (docstring)")
     args = parser.parse_args()
     print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s,
-                         args.memory, args.mesh)))
+                         args.memory, args.mesh, args.trace)))
 
 
 if __name__ == "__main__":
