@@ -1,4 +1,5 @@
-"""``top_sheet_separated`` with the camera, on scripted marker areas (no simulator)."""
+"""``top_sheet_separated`` on scripted marker areas (camera) and range readings (laser), no
+simulator."""
 
 import types
 
@@ -35,3 +36,43 @@ def test_a_tumbling_marker_is_one_separation(monkeypatch):
 def test_no_separation_before_a_marker_was_seen_past_x_sep(monkeypatch):
     events, count = _events(monkeypatch, [0.0, 0.3, 0.0])
     assert not any(events) and count == 0
+
+
+def _laser_events(readings):
+    """Tick the laser condition once per (x_sep reading, reading beside it nearer the stack),
+    in mm (−1000: the ray hits nothing), 5 ms apart."""
+    frame: dict[str, float] = {}
+    robot = types.SimpleNamespace(time_s=0.0, range_m=lambda name: frame[name] / 1000.0)
+    context = RunContext(robot=robot, sheet=None)
+    params = module.TopSheetSeparatedParams(sensor="laser")
+    condition = module.TopSheetSeparated("left", params)
+    condition.setup(context=context)
+    events = []
+    for k, (sep, near) in enumerate(readings):
+        robot.time_s = 0.005 * k
+        frame.update(laser_sep=sep, laser_sep_near=near)
+        condition.tick_once()
+        events.append(condition.status == py_trees.common.Status.SUCCESS)
+    return events, context.memory.get(module.SEPARATED_KEY, 0)
+
+
+NONE = -1000.0
+
+
+def test_a_sheet_slipping_back_from_the_x_sep_laser_is_not_gone():
+    """A sheet whose edge stopped at the x_sep beam slips out of it for 0.37 s while the
+    fingers press and return (seed 6 of sheet-separation-fast with the laser), then is fed
+    on and drops: one separation, once neither beam sees it."""
+    readings = (
+        [(35.5, 35.0)] * 5 + [(NONE, 36.0)] * 74 + [(34.8, 34.5)] * 20 + [(NONE, NONE)] * 20
+    )
+    events, count = _laser_events(readings)
+    last_seen = 5 + 74 + 20 - 1
+    assert count == 1 and events.index(True) == last_seen + 10  # sep_gone_s: 0.05 s later
+
+
+def test_a_finger_at_the_laser_beside_x_sep_is_not_a_sheet():
+    """The return finger at rest crosses the beam beside x_sep 47.6 mm away, beyond
+    ``sep_range_mm``: it does not hold a dropped sheet's separation back."""
+    events, count = _laser_events([(35.5, 35.0)] * 5 + [(NONE, 47.6)] * 20)
+    assert count == 1 and events.index(True) == 4 + 10

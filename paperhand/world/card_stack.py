@@ -105,7 +105,10 @@ class CardStackParams(Params):
         12.0, gt=0.0, le=40.0, description="laser beams this far past the rest leading edge"
     )
     laser_sep_mm: float = Field(
-        55.0, gt=0.0, le=80.0, description="second laser pair past the rest leading edge"
+        55.0, gt=0.0, le=80.0, description="x_sep laser past the rest leading edge"
+    )
+    laser_sep_near_mm: float = Field(
+        45.0, gt=0.0, le=80.0, description="the x_sep laser's neighbour, nearer the stack"
     )
     laser_noise_um: float = Field(20.0, ge=0.0, le=200.0, description="laser noise σ per sensor")
     markers: bool = Field(True, description="black edge markers on the cards (for the camera)")
@@ -222,6 +225,7 @@ class CardStackWorld(SimWorld):
         self.laser = LaserRig(
             params.laser_x_thd_mm / 1000.0,
             params.laser_sep_mm / 1000.0,
+            params.laser_sep_near_mm / 1000.0,
             noise=params.laser_noise_um * 1e-6,
         )
         self.xml = scene_xml(

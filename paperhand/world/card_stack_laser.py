@@ -6,7 +6,8 @@ sees cards and fingers only), looking along the cards' normal; the front one fro
 the top card's face, the back one from behind the stack's back face, both where the beams
 cross the card plane ``past_edge`` beyond the top card's rest leading edge, ``height`` up the
 cards (between the fingers' plane and the case's upper wall); a third, in front only,
-``sep_past_edge`` beyond the edge, where a sheet reaches just before it drops. With nothing between them
+``sep_past_edge`` beyond the edge, where a sheet reaches just before it drops, and a fourth
+beside it ``sep_near_past_edge`` beyond the edge, nearer the stack. With nothing between them
 neither ray hits a card; with cards between them, the gap less both readings is the thickness
 of what was fed. Readings carry Gaussian noise (``noise`` m, tens of µm as the paper says of
 such sensors) drawn from (seed, sensor, physics step) alone.
@@ -27,9 +28,12 @@ SEP = "laser_sep"
 """A third sensor farther out, in front, where only a sheet about to drop reaches (x_sep): it
 detects a sheet by the step in distance (out there sheets lean back toward the upper wall, so
 a thickness reading would need a sensor inside the wall)."""
+SEP_NEAR = "laser_sep_near"
+"""Like ``SEP``, nearer the stack: a sheet whose edge stopped at x_sep and slipped back out of
+that beam still crosses this one, where a sheet that dropped off is gone from both."""
 
 
-NAMES = (FRONT, BACK, SEP)
+NAMES = (FRONT, BACK, SEP, SEP_NEAR)
 
 
 @dataclass(frozen=True)
@@ -37,7 +41,9 @@ class LaserRig:
     past_edge: float
     """Where the beams cross the card plane, beyond the top card's rest leading edge (m)."""
     sep_past_edge: float = 0.055
-    """Where the second pair's beams cross it (m)."""
+    """Where the x_sep beam crosses it (m)."""
+    sep_near_past_edge: float = 0.045
+    """Where the beam beside it, nearer the stack, crosses it (m)."""
     height: float = 0.031
     """Up the card face (m): the back beam stays above the fingers (z ≤ 26 mm) and below the
     case's upper wall (from 32 mm)."""
@@ -65,6 +71,7 @@ class LaserRig:
             (FRONT, self.past_edge, self.front_standoff, -g.normal),
             (BACK, self.past_edge, -self.back_standoff, g.normal),
             (SEP, self.sep_past_edge, self.front_standoff, -g.normal),
+            (SEP_NEAR, self.sep_near_past_edge, self.front_standoff, -g.normal),
         ):
             pos = self.crossing(g, past_edge) + standoff * g.normal
             x_axis = g.d

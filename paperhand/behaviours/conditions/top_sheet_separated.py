@@ -13,7 +13,11 @@ the ground truth).
 With ``sensor: laser`` (cards without markers) the laser sensor where a sheet reaches just
 before it drops (the world's ``laser_sep_mm``) plays the part of x_sep: a sheet is there when
 the sensor reads a distance step (anything nearer than ``sep_range_mm``); the event is a sheet
-there and then, for ``sep_gone_s``, none.
+there and then, for ``sep_gone_s``, none there nor at the sensor beside it nearer the stack
+(``laser_sep_near_mm``), the laser's part of the gone margin. A sheet that stops with its edge
+at the x_sep beam slips in and out of it as the fingers press and return (gone for up to
+0.37 s, then back: seeds 5, 6 and 9 of sheet-separation-fast); it still crosses the beam
+beside it, and taking it as gone counted it twice.
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ LAST_SEEN_KEY = "top_sheet_last_seen_at"
 class TopSheetSeparatedParams(StackCamera, LaserGauge):
     sensor: Literal["camera", "laser"] = Field("camera", description="what sees the sheets")
     laser_sep: str = "laser_sep"
+    laser_sep_near: str = "laser_sep_near"
     sep_range_mm: float = Field(42.0, gt=0.0, description="laser_sep: a sheet nearer than this")
     sep_gone_s: float = Field(0.05, ge=0.0, description="laser_sep: no sheet for this long")
     x_sep_mm: float = Field(55.0, gt=0.0, le=400.0, description="past this a sheet drops off")
@@ -72,16 +77,25 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
 
     def _by_laser(self) -> tuple[bool, str]:
         p, memory = self.params, self.context.memory
-        reading = 1000.0 * self.context.robot.range_m(p.laser_sep)
-        if 0.0 < reading < p.sep_range_mm:
+        reading = self._sheet_at(p.laser_sep)
+        if reading is not None:
             memory[SIGHTED_KEY] = True
             memory[LAST_SEEN_KEY] = self.now
             return False, f"a sheet at the x_sep laser ({reading:.2f} mm)"
         if not memory.get(SIGHTED_KEY, False):
             return False, "no sheet at the x_sep laser"
+        near = self._sheet_at(p.laser_sep_near)
+        if near is not None:
+            memory[LAST_SEEN_KEY] = self.now
+            return False, f"the sheet is still at the laser beside x_sep ({near:.2f} mm)"
         if self.now - memory.get(LAST_SEEN_KEY, self.now) < p.sep_gone_s:
             return False, "the sheet at the x_sep laser may be back"
         return self._separated()
+
+    def _sheet_at(self, sensor: str) -> float | None:
+        """The sensor's reading (mm) when it sees a sheet, else None."""
+        reading = 1000.0 * self.context.robot.range_m(sensor)
+        return reading if 0.0 < reading < self.params.sep_range_mm else None
 
     def _separated(self) -> tuple[bool, str]:
         memory = self.context.memory
