@@ -1,6 +1,8 @@
 """The laser thickness gauge (Senoo et al. §6.2): the count it reads agrees with ground truth,
 and it needs no edge markers."""
 
+import types
+
 import numpy as np
 import py_trees
 import pytest
@@ -94,3 +96,18 @@ def test_the_laser_sees_the_top_card_leave_once():
         world.robot.advance()
     assert list(world.truth.out_at) == [0], world.truth.out_at
     assert events == 1 and context.memory["sheets_separated"] == 1
+
+
+@pytest.mark.parametrize(("reading_m", "count"), [(0.035, 1), (-1.0, 0), (0.0476, 0)])
+def test_one_laser_tells_a_sheet_by_its_distance_step(reading_m, count):
+    """``laser_step``: the x_sep sensor alone, a sheet there or none; the gauge is not read.
+    (47.6 mm is the return finger at rest, beyond ``step_range_mm``.)"""
+    readings = {"laser_sep": reading_m}
+    robot = types.SimpleNamespace(time_s=0.0, range_m=lambda name: readings[name])
+    context = RunContext(robot=robot, sheet=None)
+    params = SheetsPastParams(at_least=1, at_most=1, sensor="laser", laser_step="laser_sep")
+    condition = SheetsPast("leaving", params)
+    condition.setup(context=context)
+    condition.tick_once()
+    assert context.signals["sheets_past"] == count
+    assert (condition.status == py_trees.common.Status.SUCCESS) == (count == 1)

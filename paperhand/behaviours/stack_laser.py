@@ -1,6 +1,8 @@
 """The laser thickness gauge as the separation conditions see it (Senoo et al. §6.2): two
 range sensors facing each other across the fed sheets; the gap between them less both
-readings is the thickness of what lies between, and the thickness gives the sheet count."""
+readings is the thickness of what lies between, and the thickness gives the sheet count. A
+single sensor tells a sheet there or not by the step in distance ("one unit can detect the
+presence or absence of paper overlaps by step detection")."""
 
 from __future__ import annotations
 
@@ -48,3 +50,9 @@ def sheets_between(
     if thickness < gauge.sheet_thickness_mm + 0.5 * pitch:
         return 1, thickness
     return max(2, math.floor((thickness + gauge.sheet_spacing_mm) / pitch + 0.5)), thickness
+
+
+def sheet_at(context: RunContext, sensor: str, within_mm: float) -> float | None:
+    """One sensor's reading (mm) when a sheet is there (nearer than ``within_mm``), else None."""
+    reading = 1000.0 * context.robot.range_m(sensor)
+    return reading if 0.0 < reading < within_mm else None

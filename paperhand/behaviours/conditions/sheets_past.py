@@ -1,6 +1,8 @@
 """``sheets_past``: how many sheets have passed x_thd, against bounds: counted by the stack
 camera from the edge markers (``sensor: camera``) or from the thickness the laser gauge reads
-where it crosses the fed sheets (``sensor: laser``; the world places its beams at x_thd)."""
+where it crosses the fed sheets (``sensor: laser``; the world places its beams at x_thd).
+With ``laser_step`` the laser count comes from that one sensor instead, the world's beam at
+that place: one sheet when it sees a distance step, none otherwise (it cannot count more)."""
 
 from __future__ import annotations
 
@@ -23,6 +25,10 @@ class SheetsPastParams(StackCamera, LaserGauge):
     x_thd_mm: float = Field(
         12.0, gt=0.0, le=200.0, description="camera: threshold past the rest edge"
     )
+    laser_step: str | None = Field(
+        None, description="laser: count 0 or 1 by this sensor's step instead of the gauge"
+    )
+    step_range_mm: float = Field(42.0, gt=0.0, description="laser_step: a sheet nearer than this")
 
     @model_validator(mode="after")
     def _bounded(self) -> SheetsPastParams:
@@ -48,7 +54,11 @@ class SheetsPast(Condition[SheetsPastParams]):
 
     def evaluate(self) -> tuple[bool, str]:
         p = self.params
-        if p.sensor == "laser":
+        if p.sensor == "laser" and p.laser_step is not None:
+            reading = stack_laser.sheet_at(self.context, p.laser_step, p.step_range_mm)
+            count = int(reading is not None)
+            seen = f"{p.laser_step} {'reads a sheet' if count else 'sees none'}"
+        elif p.sensor == "laser":
             count, thickness = stack_laser.sheets_between(self.context, p)
             seen = f"{thickness:.3f} mm thick at the laser"
         else:

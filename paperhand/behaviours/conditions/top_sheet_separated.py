@@ -26,7 +26,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from paperhand.behaviours import stack_vision
+from paperhand.behaviours import stack_laser, stack_vision
 from paperhand.behaviours.base import Condition
 from paperhand.behaviours.registry import condition
 from paperhand.behaviours.stack_laser import LaserGauge
@@ -77,25 +77,20 @@ class TopSheetSeparated(Condition[TopSheetSeparatedParams]):
 
     def _by_laser(self) -> tuple[bool, str]:
         p, memory = self.params, self.context.memory
-        reading = self._sheet_at(p.laser_sep)
+        reading = stack_laser.sheet_at(self.context, p.laser_sep, p.sep_range_mm)
         if reading is not None:
             memory[SIGHTED_KEY] = True
             memory[LAST_SEEN_KEY] = self.now
             return False, f"a sheet at the x_sep laser ({reading:.2f} mm)"
         if not memory.get(SIGHTED_KEY, False):
             return False, "no sheet at the x_sep laser"
-        near = self._sheet_at(p.laser_sep_near)
+        near = stack_laser.sheet_at(self.context, p.laser_sep_near, p.sep_range_mm)
         if near is not None:
             memory[LAST_SEEN_KEY] = self.now
             return False, f"the sheet is still at the laser beside x_sep ({near:.2f} mm)"
         if self.now - memory.get(LAST_SEEN_KEY, self.now) < p.sep_gone_s:
             return False, "the sheet at the x_sep laser may be back"
         return self._separated()
-
-    def _sheet_at(self, sensor: str) -> float | None:
-        """The sensor's reading (mm) when it sees a sheet, else None."""
-        reading = 1000.0 * self.context.robot.range_m(sensor)
-        return reading if 0.0 < reading < self.params.sep_range_mm else None
 
     def _separated(self) -> tuple[bool, str]:
         memory = self.context.memory

@@ -9,8 +9,8 @@ description: >
   (`finish_stroke: false`), the return finger making Table 1 strokes until one sheet remains.
   A sheet past x_sep is leaving (it drops off) and is not an overlap with the one behind it:
   returning then pressed the next sheet, by then the top one with nothing in front of its
-  edge, and the return tip could hook that edge and lever cards off the face. (The laser gauge
-  sits at x_thd only, so with `sensor: laser` the overlap is two sheets there, as before.)
+  edge, and the return tip could hook that edge and lever cards off the face. (With `sensor:
+  laser` the leaving sheet is the one the x_sep laser sees, by its distance step.)
   Physics as in sheet-separation. Sheets past x_thd are counted by the camera (edge markers)
   or with `--set sensor=laser` by the laser thickness gauge. Written only with the task
   language.
@@ -61,7 +61,7 @@ steps:
                     - any: &no_overlap
                         - sheets_past: {at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
                         - all:
-                            - sheets_past: {at_least: 1, at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_sep_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
+                            - sheets_past: {at_least: 1, at_most: 1, sensor: "${sensor}", x_thd_mm: "${x_sep_mm}", laser_step: laser_sep, sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
                             - sheets_past: {at_most: 2, sensor: "${sensor}", x_thd_mm: "${x_thd_mm}", sheet_spacing_mm: 0.2, strip_width_mm: "${stagger_mm}"}
                     - not: {top_sheet_separated: &seen {sensor: "${sensor}", x_sep_mm: "${x_sep_mm}", sheet_spacing_mm: 0.2, gone_margin_mm: 10, strip_width_mm: "${stagger_mm}"}}
                 steps:
