@@ -100,6 +100,7 @@ class MuJoCoHandArm(HandArm):
         self._kp = np.array([layout.gains[j].kp for j in self._joints])
         self._kd = np.array([layout.gains[j].kd for j in self._joints])
         self._limit = model.actuator_ctrlrange[self._aid].copy()
+        self._target = np.empty(len(self._joints))
         self._slices: dict[str, slice] = {}
         start = 0
         for group, names in layout.groups.items():
@@ -147,7 +148,7 @@ class MuJoCoHandArm(HandArm):
 
     def _control(self) -> None:
         t = float(self.data.time)
-        target = np.empty(len(self._joints))
+        target = self._target
         for group, s in self._slices.items():
             target[s] = self._references[group](t)
         q = self.data.qpos[self._qadr]

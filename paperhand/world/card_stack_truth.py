@@ -40,13 +40,16 @@ class StackTruth:
         # card pairs one and two apart, in the order the tunnelling check reports them
         self._pair_i = np.array([i for gap in (1, 2) for i in range(count - gap)], dtype=int)
         self._pair_j = np.array([i + gap for gap in (1, 2) for i in range(count - gap)], dtype=int)
+        self._probe_z = np.array([0.0, 0.0, 0.5 * geometry.height])
 
     def _rear_and_lead(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        centre = data.xpos[self.bodies]
-        axis = data.xmat[self.bodies].reshape(-1, 3, 3)[:, :, 0]
-        half = 0.5 * self.g.length * axis
-        ends = np.stack([(centre - half) @ self._d, (centre + half) @ self._d], axis=1)
-        return ends.min(axis=1), ends.max(axis=1)
+        return self._ends(data.xpos[self.bodies], data.xmat[self.bodies])
+
+    def _ends(self, centre: np.ndarray, xmat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each card's rear and leading edge along d (``xmat``: rows of 9, card axis first)."""
+        along = centre @ self._d
+        half = 0.5 * self.g.length * np.abs(xmat[:, 0:9:3] @ self._d)
+        return along - half, along + half
 
     def _inside(self) -> np.ndarray:
         inside = np.ones(self.g.count, dtype=bool)
@@ -55,11 +58,13 @@ class StackTruth:
 
     def watch(self, model: mujoco.MjModel, data: mujoco.MjData) -> str | None:
         centre = data.xpos[self.bodies]
-        far = np.abs(centre[:, :2]).max(axis=1) > 0.45
-        if far.any() or (centre[:, 2] < -0.15).any() or (centre[:, 2] > 0.3).any():
-            k = int(np.argmax(far | (centre[:, 2] < -0.15) | (centre[:, 2] > 0.3)))
+        z = centre[:, 2]
+        ejected = (np.abs(centre[:, :2]) > 0.45).any(axis=1) | (z < -0.15) | (z > 0.3)
+        if ejected.any():
+            k = int(np.argmax(ejected))
             return f"card {k} ejected from the scene (at {np.round(centre[k], 3).tolist()} m)"
-        rear, lead = self._rear_and_lead(data)
+        xmat = data.xmat[self.bodies]
+        rear, lead = self._ends(centre, xmat)
         inside = self._inside()
         offsets = centre @ self._normal
         wall = self.wall_offset
@@ -68,7 +73,7 @@ class StackTruth:
         through = inside & (offsets < wall - 0.003) & (centre[:, 2] > 0.0)
         if through.any():
             return f"card {int(np.argmax(through))} tunnelled through the case wall"
-        crossed = self._crossed(data, rear, lead, inside)
+        crossed = self._crossed(centre, xmat, rear, lead, inside)
         if crossed:
             return crossed
         for i in np.flatnonzero(inside & self._leaving(rear, lead, inside, centre)):
@@ -96,32 +101,35 @@ class StackTruth:
         return (rear > edge + 5e-4) | tipping_off | (height < FLOOR_TOP_Z)
 
     def _crossed(
-        self, data: mujoco.MjData, rear: np.ndarray, lead: np.ndarray, inside: np.ndarray
+        self,
+        centre: np.ndarray,
+        xmat: np.ndarray,
+        rear: np.ndarray,
+        lead: np.ndarray,
+        inside: np.ndarray,
     ) -> str | None:
         """A card wholly in front of one it started behind, where both overlap: it tunnelled.
 
         (Touching cards sit one thickness apart; soft contacts let them sink up to ~0.3 mm
-        into each other, so only a full swap counts.) Pairs one and two apart are checked."""
+        into each other, so only a full swap counts.) Pairs one and two apart are checked:
+        at a probe halfway along their overlap, where each card's plane crosses the line
+        along n."""
         i, j = self._pair_i, self._pair_j
         low, high = np.maximum(rear[i], rear[j]), np.minimum(lead[i], lead[j])
         checked = inside[i] & inside[j] & (high - low >= 0.01)
         if not checked.any():
             return None
-        i, j, low, high = i[checked], j[checked], low[checked], high[checked]
-        probe = 0.5 * (low + high)[:, None] * self._d + np.array([0.0, 0.0, 0.5 * self.g.height])
-        centre = data.xpos[self.bodies]
-        normal = data.xmat[self.bodies].reshape(-1, 3, 3)[:, :, 1]
-        depth_i = self._plane_n(probe, centre[i], normal[i])
-        depth_j = self._plane_n(probe, centre[j], normal[j])
-        swapped = depth_j > depth_i + self.g.thickness
+        i, j = i[checked], j[checked]
+        probe_d = 0.5 * (low[checked] + high[checked])
+        both = np.concatenate([i, j])
+        normal = xmat[both][:, 1:9:3]
+        probe = np.concatenate([probe_d, probe_d])[:, None] * self._d + self._probe_z
+        depth = ((centre[both] - probe) * normal).sum(axis=1) / (normal @ self._n)
+        swapped = depth[len(i):] > depth[: len(i)] + self.g.thickness
         if swapped.any():
             k = int(np.argmax(swapped))
             return f"card {int(j[k])} tunnelled through card {int(i[k])}"
         return None
-
-    def _plane_n(self, probe: np.ndarray, centre: np.ndarray, normal: np.ndarray) -> np.ndarray:
-        """Where each card's plane crosses the line through its ``probe`` along n."""
-        return np.einsum("ij,ij->i", centre - probe, normal) / (normal @ self._n)
 
     def bundles(self) -> list[list[int]]:
         events = sorted(self.out_at.items(), key=lambda kv: kv[1])
