@@ -1,7 +1,8 @@
 """Where the wall time of a sheet-separation episode goes.
 
 Runs one episode of a shipped separation task on one core and reports the real-time factor
-(simulated s per wall s), the share of wall time in the behaviour tree (ticks, less the
+(simulated s per wall s; and per CPU s of this process, which a busy machine's other work
+does not lower), the share of wall time in the behaviour tree (ticks, less the
 camera and OpenCV work done inside conditions), rendering, OpenCV, physics (with the 1 kHz PD
 control) and the ground-truth watchdog, and the frame rate of the vision condition (frames
 per second of rendering + counting). For one thread, set ``OPENBLAS_NUM_THREADS=1`` and
@@ -9,10 +10,10 @@ per second of rendering + counting). For one thread, set ``OPENBLAS_NUM_THREADS=
 
     python bench/bench_separation.py --task sheet-separation --seed 1 --sim-s 20
 
-``--baseline REV`` first runs the same episode on the package as it was at git revision REV
-(extracted with ``git archive`` into a temporary folder, run in a subprocess), then the
-current tree, and prints both real-time factors and their ratio: the baseline measured in the
-same run, on the same machine state.
+``--baseline REV`` first runs the same episode with this benchmark on the package as it was
+at git revision REV (extracted with ``git archive`` into a temporary folder, run in a
+subprocess), then the current tree, and prints both real-time factors and their ratios: the
+baseline measured in the same run, on the same machine state.
 """
 
 from __future__ import annotations
@@ -82,7 +83,7 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
     watchdog = _timed_watchdog(robot)
     tree.setup(context=context)
     tick_s = 0.0
-    began = time.perf_counter()
+    began, began_cpu = time.perf_counter(), time.process_time()
     while robot.time_s < min(sim_s, graph.timeout_s):
         t0 = time.perf_counter()
         tree.tick()
@@ -90,7 +91,7 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
         if tree.root.status != py_trees.common.Status.RUNNING:
             break
         robot.advance()
-    wall = time.perf_counter() - began
+    wall, cpu = time.perf_counter() - began, time.process_time() - began_cpu
     rendering, physics = robot.wall_s["rendering"], robot.wall_s["physics"]
     opencv = spent["opencv"]
     tree_only = tick_s - rendering - opencv
@@ -101,6 +102,8 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
         "sim_s": round(robot.time_s, 3),
         "wall_s": round(wall, 3),
         "real_time_factor": round(robot.time_s / wall, 3),
+        "cpu_s": round(cpu, 3),
+        "real_time_factor_cpu": round(robot.time_s / cpu, 3),
         "share_tree": round(tree_only / wall, 3),
         "share_rendering": round(rendering / wall, 3),
         "share_opencv": round(opencv / wall, 3),
@@ -118,19 +121,18 @@ def run(task: str, seed: int, sim_s: float, overrides: dict[str, str]) -> dict[s
 
 
 def run_at_revision(revision: str, argv: list[str]) -> dict[str, float]:
-    """This benchmark, as the package was at ``revision``, in a subprocess."""
+    """This benchmark on the package as it was at ``revision``, in a subprocess."""
     root = Path(__file__).resolve().parent.parent
     with tempfile.TemporaryDirectory() as folder:
         archive = subprocess.run(
-            ["git", "-C", str(root), "archive", revision, "paperhand", "bench"],
+            ["git", "-C", str(root), "archive", revision, "paperhand"],
             check=True,
             capture_output=True,
         ).stdout
         subprocess.run(["tar", "-x", "-C", folder], input=archive, check=True)
         env = dict(os.environ, PYTHONPATH=folder)
-        script = str(Path(folder) / "bench" / "bench_separation.py")
         out = subprocess.run(
-            [sys.executable, script, *argv],
+            [sys.executable, str(Path(__file__).resolve()), *argv],
             cwd=folder,
             env=env,
             check=True,
@@ -171,7 +173,13 @@ def main() -> None:
             f"real-time factor {report['real_time_factor']} against {args.baseline}'s "
             f"{baseline['real_time_factor']}: x{ratio:.2f}"
         )
+        ratio_cpu = report["real_time_factor_cpu"] / baseline["real_time_factor_cpu"]
+        print(
+            f"per CPU second {report['real_time_factor_cpu']} against "
+            f"{baseline['real_time_factor_cpu']}: x{ratio_cpu:.2f}"
+        )
         report = {**report, "baseline": baseline, "ratio": round(ratio, 3)}
+        report["ratio_cpu"] = round(ratio_cpu, 3)
     print(json.dumps(report))
 
 
