@@ -3,6 +3,7 @@ and it needs no edge markers."""
 
 import types
 
+import mujoco
 import numpy as np
 import py_trees
 import pytest
@@ -111,3 +112,21 @@ def test_one_laser_tells_a_sheet_by_its_distance_step(reading_m, count):
     condition.tick_once()
     assert context.signals["sheets_past"] == count
     assert (condition.status == py_trees.common.Status.SUCCESS) == (count == 1)
+
+
+@pytest.mark.parametrize(
+    ("out_mm", "near", "sep"), [(40, False, False), (50, True, False), (60, True, True)]
+)
+def test_the_lasers_at_and_beside_x_sep_see_a_card_by_where_its_edge_lies(out_mm, near, sep):
+    """The top card slid ``out_mm`` along the face: the laser beside x_sep (45 mm) sees it once
+    its edge is past 45 mm, the x_sep laser (55 mm) once past 55 mm, each by its step
+    (nearer than 42 mm)."""
+    world, context = _world((0.25,), markers=False)
+    adr = world.model.joint("card0").qposadr[0]
+    world.data.qpos[adr : adr + 3] += out_mm / 1000.0 * world.geometry.d
+    mujoco.mj_forward(world.model, world.data)
+    seen = {
+        name: stack_laser.sheet_at(context, name, 42.0) is not None
+        for name in ("laser_sep_near", "laser_sep")
+    }
+    assert seen == {"laser_sep_near": near, "laser_sep": sep}
