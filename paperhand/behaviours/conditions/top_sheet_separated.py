@@ -16,8 +16,8 @@ the sensor reads a distance step (anything nearer than ``sep_range_mm``); the ev
 there and then, for ``sep_gone_s``, none there nor at the sensor beside it nearer the stack
 (``laser_sep_near_mm``), the laser's part of the gone margin. A sheet that stops with its edge
 at the x_sep beam slips in and out of it as the fingers press and return (gone for up to
-0.37 s, then back: seeds 5, 6 and 9 of sheet-separation-fast); it still crosses the beam
-beside it, and taking it as gone counted it twice.
+0.37 s, then back: seeds 5, 6 and 9 of sheet-separation-fast with the laser); it still
+crosses the beam beside it, and taking it as gone counted it twice.
 """
 
 from __future__ import annotations
