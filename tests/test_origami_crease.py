@@ -127,6 +127,31 @@ def _press_and_lift(model: mujoco.MjModel, data: mujoco.MjData, crease: CreaseMo
     model.geom_contype[tip] = model.geom_conaffinity[tip] = 0
 
 
+@pytest.mark.xfail(strict=True, reason="known limitation (docs/origami.md): with paper-on-"
+                   "paper contact as hard as the table's, a creased flap left alone bounces on "
+                   "the layer under it")
+@pytest.mark.parametrize("press_kg, from_fold_m", [(0.6, 0.003), (0.9, 0.0)])
+def test_a_creased_fold_left_alone_lies_still(press_kg, from_fold_m):
+    """Creased under a bar pressing with 6-9 N, then left alone, the folded sheet should come
+    to rest on itself. It does not: the flap bounces on the layer under it, its vertices at up
+    to 0.75 m/s for seconds."""
+    model, data, crease = _scene(0.0066, press_kg, from_fold_m, bar=True)
+    _fold_in_half(data)
+    for _ in range(300):
+        mujoco.mj_step(model, data)
+        crease.after_step(data)
+    assert crease.creased_edges()
+    tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "tip")
+    model.geom_contype[tip] = model.geom_conaffinity[tip] = 0
+    rising = model.body_dofadr[model.flex_vertbodyid] + 2
+    fastest = 0.0
+    for step in range(3000):
+        mujoco.mj_step(model, data)
+        if step >= 1000:
+            fastest = max(fastest, float(np.abs(data.qvel[rising]).max()))
+    assert fastest < 0.02, f"a vertex moved at {fastest * 1000:.0f} mm/s, 1-3 s after release"
+
+
 @pytest.mark.parametrize("free_hinge", [False, True])
 def test_a_crease_keeps_its_set_against_a_lift(free_hinge):
     """A probe lifts the middle of the flap's free edge with 1.2 times the flap's weight (the

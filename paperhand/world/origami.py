@@ -92,7 +92,7 @@ class OrigamiParams(Params):
     )
     crease_hold_s: float = Field(0.05, ge=0, le=1, description="crease rule: for this long")
     crease_row_share: float = Field(
-        1 / 3, gt=0, le=1, description="crease rule on the refined mesh: the share of "
+        1.0, gt=0, le=1, description="crease rule on the refined mesh: the share of "
         "crease_angle_deg the edge itself must be bent (its rows run along the crease, so the "
         "bend lies on one row; on the lattice a zigzag of edges shares it, hence a third)"
     )
