@@ -94,11 +94,13 @@ TRACED_TIPS = ("m1", "g1", "g2")
 
 def _tips(world) -> dict[str, list[float]]:
     """Ground truth of the nail and the pins: centre height (mm) and contact force on the
-    tip (N, z), and the sheet's fastest-rising vertex (rest xy mm, height mm, speed mm/s)."""
+    tip (N, z); how many pinch equalities are on; and the sheet's fastest-rising vertex (rest
+    xy mm, height mm, speed mm/s)."""
     out: dict[str, list[float]] = {}
     for tip in TRACED_TIPS:
         z = world._robot.fingertip_pose(tip).position[2]
         out[tip] = [round(float(z) * 1000, 2), round(float(world._robot.contact_force(tip)[2]), 2)]
+    out["pinch_equalities_on"] = [int(world.data.eq_active.sum())]
     velocity = _vertex_velocity_z(world)
     k = int(np.argmax(velocity))
     out["rising"] = [*(world.rest_points[k, :2] * 1000).round(1).tolist(),
@@ -246,7 +248,7 @@ def run(
         **({"trace": traced} if trace else {}),
         **{k: metrics[k] for k in ("success", "corner_error_mm", "corner_error_3d_mm", "creased_edges",
                                     "crease_span_fraction", "sheet_drift_mm", "mesh_refined",
-                                    "mesh_refine_waits")},
+                                    "mesh_refine_waits", "pinch_events")},
     }
 
 
