@@ -167,15 +167,17 @@ def run(
     shapes: dict[str, dict[str, list[float]]] = {}
     traced: list[dict[str, object]] = []
     next_trace = 0.0
+    crease = None
     while robot.time_s < min(graph.timeout_s, sim_s or graph.timeout_s):
         tree.tick()
         if tree.root.status != py_trees.common.Status.RUNNING:
             break
         robot.advance()
-        crease = world.crease  # a new one where the world refined its mesh
-        middles = world.rest_points[crease.edges[crease.interior]][:, :, :2].mean(axis=1)
-        across_edges = (middles - line.mid) @ line.normal
-        along_edges = (middles - line.mid) @ along_unit
+        if world.crease is not crease:  # a new one where the world refined its mesh
+            crease = world.crease
+            middles = world.rest_points[crease.edges[crease.interior]][:, :, :2].mean(axis=1)
+            across_edges = (middles - line.mid) @ line.normal
+            along_edges = (middles - line.mid) @ along_unit
         tip = tree.tip()
         phase_name = f"{tip.name}: {tip.feedback_message}" if tip else ""
         phase = phases.setdefault(phase_name,

@@ -52,6 +52,11 @@ def sheets_between(
     return max(2, math.floor((thickness + gauge.sheet_spacing_mm) / pitch + 0.5)), thickness
 
 
+STEP_RANGE_MM = 42.0
+"""A single sensor reads a sheet nearer than this (sheets there read about 35 mm; the return
+finger at rest, 47.6 mm, lies beyond)."""
+
+
 def sheet_at(context: RunContext, sensor: str, within_mm: float) -> float | None:
     """One sensor's reading (mm) when a sheet is there (nearer than ``within_mm``), else None."""
     reading = 1000.0 * context.robot.range_m(sensor)

@@ -169,7 +169,7 @@ class OrigamiWorld(SimWorld):
         self.flex_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_FLEX, SHEET_NAME)
         self.vert0 = int(self.model.flex_vertadr[self.flex_id])
 
-    def _crease_model(self, edge_share: float = 1 / 3) -> CreaseModel:
+    def _crease_model(self, edge_share: float = CreaseRule.edge_share) -> CreaseModel:
         finger_geoms = {
             mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, dual_arm.tip_geom(f))
             for f in dual_arm.FINGERTIPS

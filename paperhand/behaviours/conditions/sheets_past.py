@@ -28,7 +28,7 @@ class SheetsPastParams(StackCamera, LaserGauge):
     laser_step: str | None = Field(
         None, description="laser: count 0 or 1 by this sensor's step instead of the gauge"
     )
-    step_range_mm: float = Field(42.0, gt=0.0, description="laser_step: a sheet nearer than this")
+    step_range_mm: float = Field(stack_laser.STEP_RANGE_MM, gt=0.0, description="laser_step: a sheet nearer than this")
 
     @model_validator(mode="after")
     def _bounded(self) -> SheetsPastParams:

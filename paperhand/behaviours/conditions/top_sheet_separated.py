@@ -42,7 +42,7 @@ class TopSheetSeparatedParams(StackCamera, LaserGauge):
     sensor: Literal["camera", "laser"] = Field("camera", description="what sees the sheets")
     laser_sep: str = "laser_sep"
     laser_sep_near: str = "laser_sep_near"
-    sep_range_mm: float = Field(42.0, gt=0.0, description="laser_sep: a sheet nearer than this")
+    sep_range_mm: float = Field(stack_laser.STEP_RANGE_MM, gt=0.0, description="laser_sep: a sheet nearer than this")
     sep_gone_s: float = Field(0.05, ge=0.0, description="laser_sep: no sheet for this long")
     x_sep_mm: float = Field(55.0, gt=0.0, le=400.0, description="past this a sheet drops off")
     gone_margin_mm: float = Field(
