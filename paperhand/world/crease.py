@@ -83,6 +83,11 @@ class CreaseModel:
     def bending(self) -> np.ndarray:
         """(edges, 17) view of this flex's bending coefficients in the model."""
         count = len(self.edges) * COEFFICIENTS
+        if self.model.flex_bending.size != self.model.nflexedge * COEFFICIENTS:
+            raise RuntimeError(
+                f"mujoco {mujoco.__version__} stores flex bending in a layout the crease sets do "
+                f"not know ({self.model.flex_bending.size} values for {self.model.nflexedge} "
+                f"edges, not {COEFFICIENTS} each); install the version pyproject.toml names")
         block = self.model.flex_bending[self.bend_start : self.bend_start + count]
         return block.reshape(len(self.edges), COEFFICIENTS)
 
