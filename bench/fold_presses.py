@@ -24,7 +24,10 @@ A task file works as well, so a variant of a primitive's parameters can be measu
 it in YAML. ``--memory PATH`` pickles what the behaviours remember at the end (the corner
 tracker with the frames the success check judged), to study the judge on them, with the sheet's
 final state by ground truth under ``"sheet_truth"`` (its mesh, vertices, and creased edges with
-their set angles).
+their set angles). ``--snapshot TEXT DIR`` saves the world as the first phase whose name holds
+TEXT begins (``model.mjb``, the simulation state in ``state.npy`` and the sheet's vertices and
+rest points in ``sheet.npz``), so that what happens next can be replayed without the robot
+(``bench/sheet_settle.py``).
 
 ``--mesh grid`` is a diagnosis, never a result: it swaps the world's lattice for 10 mm squares
 split along the B-D diagonal (`bench/fold_flatness.py`), so that every line parallel to a C-A
@@ -138,6 +141,23 @@ def _shape(world, line) -> dict[str, list[float]]:
     }
 
 
+def _save_snapshot(world, folder: Path) -> None:
+    """The world now: its compiled model (with the creases' set coefficients), the whole
+    simulation state and which bodies are the sheet's vertices."""
+    folder.mkdir(parents=True, exist_ok=True)
+    mujoco.mj_saveModel(world.model, str(folder / "model.mjb"), None)
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    state = np.zeros(mujoco.mj_stateSize(world.model, spec))
+    mujoco.mj_getState(world.model, world.data, state, spec)
+    np.save(folder / "state.npy", state)
+    m = world.model
+    start = m.flex_vertadr[world.flex_id]
+    np.savez(folder / "sheet.npz", rest=world.rest_points, flex_id=world.flex_id,
+             bodies=m.flex_vertbodyid[start : start + m.flex_vertnum[world.flex_id]],
+             creased=np.array(world.crease.creased_edges(), dtype=int), edges=world.crease.edges,
+             time_s=world.data.time)
+
+
 def _grid_mesh(size_m: tuple[float, float], spacing_m: float) -> SheetMesh:
     if size_m != (SIDE_M, SIDE_M):
         raise SystemExit(f"--mesh grid needs a {SIDE_M * 1000:g} mm square sheet")
@@ -147,6 +167,7 @@ def _grid_mesh(size_m: tuple[float, float], spacing_m: float) -> SheetMesh:
 def run(
     task: str, seed: int, every_s: float, min_force_n: float, sim_s: float | None = None,
     memory_out: Path | None = None, mesh: str = "lattice", trace: str | None = None,
+    snapshot: tuple[str, Path] | None = None,
 ) -> dict[str, object]:
     graph = load(task, {})
     swap = mock.patch.object(origami, "lattice", _grid_mesh) if mesh == "grid" else nullcontext()
@@ -184,6 +205,9 @@ def run(
                                   {"press_s": 0.0, "near_bend_s": 0.0, "on_table_s": 0.0,
                                    "creased": 0})
         shapes[phase_name] = _shape(world, line)
+        if snapshot and snapshot[0] in phase_name:
+            _save_snapshot(world, snapshot[1])
+            snapshot = None
         if trace and trace in phase_name and robot.time_s >= next_trace:
             next_trace = robot.time_s + TRACE_EVERY_S
             traced.append({"t": round(robot.time_s, 3), "phase": phase_name[-30:],
@@ -267,9 +291,12 @@ def main() -> None:
                         "log the nail's and pins' heights and forces and the sheet's shape")
     parser.add_argument("--mesh", choices=("lattice", "grid"), default="lattice",
                         help="grid: a diagnosis on a mesh with lines along the fold (docstring)")
+    parser.add_argument("--snapshot", nargs=2, metavar=("TEXT", "DIR"),
+                        help="save the world as the first phase whose name holds TEXT begins")
     args = parser.parse_args()
     print(json.dumps(run(args.task, args.seed, args.every_s, args.min_force_n, args.sim_s,
-                         args.memory, args.mesh, args.trace)))
+                         args.memory, args.mesh, args.trace,
+                         (args.snapshot[0], Path(args.snapshot[1])) if args.snapshot else None)))
 
 
 if __name__ == "__main__":
