@@ -53,7 +53,7 @@ import numpy as np
 from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease_estimate import estimate_crease
-from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.paper_sheet import compile_model, sheet_assets, sheet_body
 from paperhand.world.remesh import carry_over
 from paperhand.world.row_mesh import rows_along
 from paperhand.world.sheet_mesh import SheetMesh, lattice
@@ -194,7 +194,7 @@ def _corners(mesh: SheetMesh) -> dict[str, int]:
 
 def _compile(mesh: SheetMesh, plate_n: float) -> tuple[mujoco.MjModel, mujoco.MjData]:
     corner = _corners(mesh)
-    model = mujoco.MjModel.from_xml_string(scene(mesh, corner["C"], corner["A"], plate_n / 9.81))
+    model = compile_model(scene(mesh, corner["C"], corner["A"], plate_n / 9.81))
     return model, mujoco.MjData(model)
 
 

@@ -8,7 +8,7 @@ from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease import CreaseModel, CreaseRule
 from paperhand.world.crease_set import fold_angle_deg, set_coefficients
-from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.paper_sheet import PaperMaterial, compile_model, sheet_assets, sheet_body
 from paperhand.world.sheet_mesh import lattice
 
 SIDE_M, SPACING_M = 0.08, 0.01
@@ -20,11 +20,13 @@ PRESS_KG = 0.3
 """The finger presses with its weight, about 3 N; it touches only the paper, so that all of
 its weight goes through the fold."""
 LIGHT_KG = 0.03
+PAPER = PaperMaterial()
 BAR = f'type="capsule" size="0.006 {SIDE_M / 2 + 0.005}" euler="0 90 0"'
 
 
 def _scene(
-    finger_z: float, mass_kg: float, from_fold_m: float = 0.003, bar: bool = False
+    finger_z: float, mass_kg: float, from_fold_m: float = 0.003, bar: bool = False,
+    material: PaperMaterial = PAPER,
 ) -> tuple[mujoco.MjModel, mujoco.MjData, CreaseModel]:
     """The origami world's contacts (stiff, elliptic): with MuJoCo's defaults the finger pushes
     the sheet through the table instead of pressing it. The finger is a fingertip's sphere, or
@@ -41,9 +43,9 @@ def _scene(
         <joint type="slide" axis="0 0 1"/>
         <geom name="tip" {BAR if bar else 'type="sphere" size="0.006"'} mass="{mass_kg}" contype="2" conaffinity="2"
           priority="2" {stiff}/></body>
-      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, MESH)}
+      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, MESH, material)}
       </worldbody></mujoco>"""
-    model = mujoco.MjModel.from_xml_string(xml)
+    model = compile_model(xml, material)
     data = mujoco.MjData(model)
     tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "tip")
     return model, data, CreaseModel(model, 0, {tip}, CreaseRule(period_steps=1))
@@ -127,15 +129,21 @@ def _press_and_lift(model: mujoco.MjModel, data: mujoco.MjData, crease: CreaseMo
     model.geom_contype[tip] = model.geom_conaffinity[tip] = 0
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation (docs/origami.md): with paper-on-"
-                   "paper contact as hard as the table's, a creased flap left alone bounces on "
-                   "the layer under it")
-@pytest.mark.parametrize("press_kg, from_fold_m", [(0.6, 0.003), (0.9, 0.0)])
-def test_a_creased_fold_left_alone_lies_still(press_kg, from_fold_m):
-    """Creased under a bar pressing with 6-9 N, then left alone, the folded sheet should come
-    to rest on itself. It does not: the flap bounces on the layer under it, its vertices at up
-    to 0.75 m/s for seconds."""
-    model, data, crease = _scene(0.0066, press_kg, from_fold_m, bar=True)
+BOUNCES = pytest.mark.xfail(strict=True, reason="known limitation (docs/origami.md): on "
+                            "MuJoCo's triangle-against-triangle self-contact a creased flap "
+                            "left alone bounces on the layer under it")
+
+
+@pytest.mark.parametrize("self_contact", ["vertices",
+                                          pytest.param("triangles", marks=BOUNCES)])
+@pytest.mark.parametrize("press_kg, from_fold_m", [(0.6, 0.003), (0.9, 0.0), (0.9, 0.003)])
+def test_a_creased_fold_left_alone_lies_still(press_kg, from_fold_m, self_contact):
+    """Creased under a bar pressing with 6-9 N, then left alone, the folded sheet comes to rest
+    on itself: on a sphere on each vertex against the triangles it does within half a second;
+    on MuJoCo's triangle-against-triangle contacts the flap keeps bouncing at up to
+    0.75 m/s."""
+    model, data, crease = _scene(0.0066, press_kg, from_fold_m, bar=True,
+                                 material=PaperMaterial(self_contact=self_contact))
     _fold_in_half(data)
     for _ in range(300):
         mujoco.mj_step(model, data)
@@ -149,7 +157,7 @@ def test_a_creased_fold_left_alone_lies_still(press_kg, from_fold_m):
         mujoco.mj_step(model, data)
         if step >= 1000:
             fastest = max(fastest, float(np.abs(data.qvel[rising]).max()))
-    assert fastest < 0.02, f"a vertex moved at {fastest * 1000:.0f} mm/s, 1-3 s after release"
+    assert fastest < 0.002, f"a vertex moved at {fastest * 1000:.1f} mm/s, 1-3 s after release"
 
 
 @pytest.mark.parametrize("free_hinge", [False, True])

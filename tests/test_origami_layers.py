@@ -8,7 +8,7 @@ import pytest
 from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
 from paperhand.world.origami import OrigamiParams, build
-from paperhand.world.paper_sheet import PaperMaterial, sheet_assets, sheet_body
+from paperhand.world.paper_sheet import PaperMaterial, compile_model, sheet_assets, sheet_body
 from paperhand.world.sheet_mesh import lattice
 
 SIDE_M = 0.08
@@ -16,7 +16,9 @@ MATERIAL = PaperMaterial()
 STIFF = f'solimp="{dual_arm.CONTACT_SOLIMP}" solref="{dual_arm.CONTACT_SOLREF}"'
 
 
-def _folded_scene(layers: int, force_n: float) -> tuple[mujoco.MjModel, mujoco.MjData, np.ndarray]:
+def _folded_scene(
+    layers: int, force_n: float, material: PaperMaterial = MATERIAL
+) -> tuple[mujoco.MjModel, mujoco.MjData, np.ndarray]:
     """A sheet folded ``layers - 1`` times along rows of its mesh (a zigzag), layers 0.6 mm
     apart, and a fingertip resting on it with ``force_n`` of weight. Returns each vertex's
     layer."""
@@ -32,9 +34,9 @@ def _folded_scene(layers: int, force_n: float) -> tuple[mujoco.MjModel, mujoco.M
         <joint type="slide" axis="0 0 1"/>
         <geom type="sphere" size="{dual_arm.TIP_RADIUS_M}" mass="{force_n / 9.81}" priority="2"
           {STIFF}/></body>
-      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, mesh, MATERIAL)}
+      {sheet_body(sheet, np.array([0.0, 0.0, 0.0002]), 0.0, mesh, material)}
       </worldbody></mujoco>"""
-    model = mujoco.MjModel.from_xml_string(xml)
+    model = compile_model(xml, material)
     data = mujoco.MjData(model)
     rest = mesh.points
     rows = np.unique(rest[:, 1])
@@ -48,10 +50,11 @@ def _folded_scene(layers: int, force_n: float) -> tuple[mujoco.MjModel, mujoco.M
     return model, data, layer
 
 
+@pytest.mark.parametrize("self_contact", ["triangles", "vertices"])
 @pytest.mark.parametrize("layers", [2, 3])
 @pytest.mark.parametrize("force_n", [3.0, 6.0])
-def test_pressed_layers_keep_their_order_and_spacing(layers, force_n):
-    model, data, layer = _folded_scene(layers, force_n)
+def test_pressed_layers_keep_their_order_and_spacing(layers, force_n, self_contact):
+    model, data, layer = _folded_scene(layers, force_n, PaperMaterial(self_contact=self_contact))
     for _ in range(round(0.6 / model.opt.timestep)):
         mujoco.mj_step(model, data)
     x = data.flexvert_xpos

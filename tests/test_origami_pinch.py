@@ -7,7 +7,7 @@ import pytest
 
 from paperhand.robots import dual_arm
 from paperhand.sheet import SheetSpec
-from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.paper_sheet import compile_model, sheet_assets, sheet_body
 from paperhand.world.pinch import PinchModel, PinchRule, pinch_equalities_xml
 from paperhand.world.sheet_mesh import lattice
 
@@ -37,7 +37,7 @@ class Scene:
           </worldbody>
           <equality>{pinch_equalities_xml(["m2"], {"A": "paper_0"})}</equality>
           <actuator>{actuators}</actuator></mujoco>"""
-        self.model = mujoco.MjModel.from_xml_string(xml)
+        self.model = compile_model(xml)
         self.data = mujoco.MjData(self.model)
         tip = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, "tip")
         vert0 = int(self.model.flex_vertadr[0])

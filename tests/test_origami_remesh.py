@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 
 from paperhand.sheet import SheetSpec
-from paperhand.world.paper_sheet import sheet_assets, sheet_body
+from paperhand.world.paper_sheet import compile_model, sheet_assets, sheet_body
 from paperhand.world.remesh import carry_over, vertex_states
 from paperhand.world.row_mesh import rows_along
 from paperhand.world.sheet_mesh import lattice
@@ -23,7 +23,7 @@ def _scene(mesh, yaw: float = 0.3) -> tuple[mujoco.MjModel, mujoco.MjData, int]:
     </worldbody>
     <equality><connect body1="paper_0" body2="carrier" anchor="0 0 0" active="false"/>
     </equality><actuator><position joint="lift" kp="10"/></actuator></mujoco>"""
-    model = mujoco.MjModel.from_xml_string(xml)
+    model = compile_model(xml)
     return model, mujoco.MjData(model), 0
 
 

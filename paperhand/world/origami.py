@@ -7,7 +7,7 @@ world only through :meth:`OrigamiWorld.metrics`.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -25,6 +25,7 @@ from paperhand.world.fold_truth import FoldLine, LayerOrder, crease_report, fixe
 from paperhand.world.paper_sheet import (
     SHEET_NAME,
     PaperMaterial,
+    compile_model,
     paint_markers,
     sheet_assets,
     sheet_body,
@@ -96,6 +97,12 @@ class OrigamiParams(Params):
         "crease_angle_deg the edge itself must be bent (its rows run along the crease, so the "
         "bend lies on one row; on the lattice a zigzag of edges shares it, hence a third)"
     )
+    self_contact: Literal["vertices", "triangles"] = Field(
+        "triangles", description="how the sheet meets itself: MuJoCo's triangle-against-"
+        "triangle self-collision (on which a creased flap left alone keeps bouncing on the "
+        "layer under it), or a sphere on each vertex against its triangles (which lets the "
+        "flap lie still, but not edge meet edge: docs/origami.md, Known limitations)"
+    )
     fold: tuple[PointName, PointName] = Field(
         description="the point the evaluated fold brings and the point it brings it onto, e.g. "
         "[C, A]: ground truth reports their distance, the crease against their perpendicular "
@@ -159,10 +166,10 @@ class OrigamiWorld(SimWorld):
     def _compile(self) -> None:
         """A model of the scene on the current mesh, fresh data for it, and the sheet's flex."""
         origin, paper_mu, table_mu = self._materials
-        self.model = mujoco.MjModel.from_xml_string(_scene_xml(
+        self.model = compile_model(_scene_xml(
             self.params, self.sheet, origin, self.yaw, paper_mu, table_mu, self.corners,
             self.mesh,
-        ))
+        ), PaperMaterial(friction=paper_mu, self_contact=self.params.self_contact))
         self.model.vis.quality.offsamples = 0
         paint_markers(self.model, self.sheet)
         self.data = mujoco.MjData(self.model)
@@ -320,7 +327,7 @@ def _scene_xml(
 ) -> str:
     robot_body, actuators, sensors = dual_arm.robot_parts()
     w, h = params.camera_size_px
-    material = PaperMaterial(friction=paper_mu)
+    material = PaperMaterial(friction=paper_mu, self_contact=params.self_contact)
     corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
     return f"""<mujoco model="origami-table">
   <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton" cone="elliptic"

@@ -3,11 +3,24 @@
 The mesh is the lattice of :mod:`paperhand.world.sheet_mesh`, the same for every task, so no
 fold hinges on a line that was built into it. Marker squares are painted into the sheet's
 texture, so the camera sees them on both faces wherever the paper is.
+
+The sheet meets itself by MuJoCo's triangle-against-triangle self-collision, or (material
+``self_contact="vertices"``) through a sphere of its collision radius on every vertex against
+its triangles (:func:`compile_model`). MuJoCo's gives one contact per pair of triangles, at a
+point that two faces lying on each other do not define, and a creased flap left alone on the
+layer under it keeps bouncing on them at up to 0.75 m/s; on the vertex spheres it lies still
+(``tests/test_origami_crease.py``), though nothing then stops an edge passing an edge between
+vertices. A vertex against a face is the contact cloth simulators build on, beside edge
+against edge (Bridson,
+Fedkiw and Anderson, "Robust treatment of collisions, contact and friction for cloth
+animation", SIGGRAPH 2002).
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+from typing import Literal
 
 import mujoco
 import numpy as np
@@ -17,6 +30,8 @@ from paperhand.sheet import MARKER_SIDE_MM, SheetSpec
 from paperhand.world.sheet_mesh import SheetMesh
 
 SHEET_NAME = "paper"
+VERTEX_CONTYPE = 4
+"""The collision bit of the vertex spheres: they meet the sheet's triangles and nothing else."""
 TEXTURE_PX_PER_MM = 2
 
 
@@ -31,9 +46,15 @@ class PaperMaterial:
     damping: float = 2.0e-5
     radius_m: float = 2.0e-4
     friction: float = 0.5
+    self_contact: Literal["vertices", "triangles"] = "triangles"
+    """How the sheet meets itself: a sphere on each vertex against its triangles, or MuJoCo's
+    triangle-against-triangle self-collision (module docstring)."""
     solref: str = "0.002 1"
     """Paper on paper as stiff as every other paper contact of the world: at MuJoCo's default
     (0.02 s) a 3 N press pushes an upper layer through the lower one."""
+
+
+CONTACT_SOLIMP = "0.9999 0.99999 0.001"
 
 
 def marker_squares(sheet: SheetSpec, side_mm: float = MARKER_SIDE_MM) -> dict[str, tuple[float, ...]]:
@@ -90,10 +111,34 @@ def sheet_body(
         texcoord="{" ".join(f"{u:.6f}" for u in uv.ravel())}">
         <elasticity young="{material.young_pa}" poisson="{material.poisson}"
           thickness="{material.thickness_m}" elastic2d="both" damping="{material.damping}"/>
-        <contact solimp="0.9999 0.99999 0.001" solref="{material.solref}" friction="{material.friction}" condim="3"
-          contype="3" conaffinity="3"
-          selfcollide="auto"/>
+        <contact solimp="{CONTACT_SOLIMP}" solref="{material.solref}" friction="{material.friction}" condim="3"
+          contype="3" conaffinity="{3 | VERTEX_CONTYPE}"
+          selfcollide="{'none' if material.self_contact == 'vertices' else 'auto'}"/>
       </flexcomp>"""
+
+
+def compile_model(xml: str, material: PaperMaterial = PaperMaterial()) -> mujoco.MjModel:
+    """Compile a scene that holds one :func:`sheet_body` of ``material``, with a massless,
+    invisible sphere of the paper's collision radius and contact on each of its vertices
+    (unless the material's ``self_contact`` is MuJoCo's triangles)."""
+    spec = mujoco.MjSpec.from_string(xml)
+    if material.self_contact == "triangles":
+        return spec.compile()
+    vertex = re.compile(rf"{SHEET_NAME}_\d+")
+    for body in spec.bodies:
+        if not vertex.fullmatch(body.name):
+            continue
+        sphere = body.add_geom()
+        sphere.type = mujoco.mjtGeom.mjGEOM_SPHERE
+        sphere.size[0] = material.radius_m
+        sphere.mass = 0.0
+        sphere.group = 5
+        sphere.contype, sphere.conaffinity = VERTEX_CONTYPE, 0
+        sphere.condim = 3
+        sphere.friction[0] = material.friction
+        sphere.solref[:] = [float(v) for v in material.solref.split()]
+        sphere.solimp[:3] = [float(v) for v in CONTACT_SOLIMP.split()]
+    return spec.compile()
 
 
 def paint_markers(model: mujoco.MjModel, sheet: SheetSpec) -> None:
