@@ -12,7 +12,7 @@ sheet and now (negative: on A's side).
 
     python bench/fold_flatness.py [--meshes grid grid-across lattice aligned rows cut refined]
                                   [--plate-n 2.9] [--spacing-mm 10] [--turn-deg 0]
-                                  [--offset-mm 0]
+                                  [--offset-mm 0] [--self-contact triangles|vertices]
 
 Meshes:
 - ``grid``: square cells each split along their B-D diagonal, so the fold line and every line
@@ -53,12 +53,13 @@ import numpy as np
 from paperhand.robots.dual_arm import CONTACT_SOLIMP, CONTACT_SOLREF
 from paperhand.sheet import SheetSpec
 from paperhand.world.crease_estimate import estimate_crease
-from paperhand.world.paper_sheet import compile_model, sheet_assets, sheet_body
+from paperhand.world.paper_sheet import PaperMaterial, compile_model, sheet_assets, sheet_body
 from paperhand.world.remesh import carry_over
 from paperhand.world.row_mesh import rows_along
 from paperhand.world.sheet_mesh import SheetMesh, lattice
 
 SIDE_M = 0.15
+PAPER = PaperMaterial()
 SHEET = SheetSpec(size_mm=(SIDE_M * 1000, SIDE_M * 1000))
 MIDDLE = np.full(2, SIDE_M / 2)
 ACROSS = np.array([1.0, 1.0]) / np.sqrt(2)
@@ -162,7 +163,8 @@ def rows_cut(mesh: SheetMesh, spacing_m: float, turn_deg: float, snap_m: float) 
     return mesh
 
 
-def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
+def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float,
+          material: PaperMaterial = PAPER) -> str:
     """The table, the world's sheet on ``mesh`` (`sheet_body`), the two mocap holds and the
     plate."""
     plate_xy = MIDDLE - ACROSS * 0.01
@@ -179,7 +181,7 @@ def scene(mesh: SheetMesh, carried: int, held: int, plate_kg: float) -> str:
         <joint name="lift" type="slide" axis="0 0 1" damping="60"/>
         <geom type="box" size="0.045 0.12 0.003" mass="{plate_kg}" contype="2" conaffinity="2"
           friction="0.5" {contact}/></body>
-      {sheet_body(SHEET, np.array([0.0, 0.0, 0.0002]), 0.0, mesh)}
+      {sheet_body(SHEET, np.array([0.0, 0.0, 0.0002]), 0.0, mesh, material)}
     </worldbody>
     <equality>
       <connect body1="paper_{carried}" body2="carrier" anchor="0 0 0" solref="0.002 1"/>
@@ -192,15 +194,17 @@ def _corners(mesh: SheetMesh) -> dict[str, int]:
             for name, xy in (("A", (0.0, 0.0)), ("C", (SIDE_M, SIDE_M)))}
 
 
-def _compile(mesh: SheetMesh, plate_n: float) -> tuple[mujoco.MjModel, mujoco.MjData]:
+def _compile(mesh: SheetMesh, plate_n: float, material: PaperMaterial
+             ) -> tuple[mujoco.MjModel, mujoco.MjData]:
     corner = _corners(mesh)
-    model = compile_model(scene(mesh, corner["C"], corner["A"], plate_n / 9.81))
+    model = compile_model(scene(mesh, corner["C"], corner["A"], plate_n / 9.81, material),
+                          material)
     return model, mujoco.MjData(model)
 
 
 def press(mesh: SheetMesh, plate_n: float, refine_offset_m: float | None = None,
-          spacing_m: float = 0.01) -> dict[str, float]:
-    model, data = _compile(mesh, plate_n)
+          spacing_m: float = 0.01, material: PaperMaterial = PAPER) -> dict[str, float]:
+    model, data = _compile(mesh, plate_n, material)
     start = time.perf_counter()
     refined: dict[str, float] = {}
 
@@ -231,7 +235,7 @@ def press(mesh: SheetMesh, plate_n: float, refine_offset_m: float | None = None,
         through = estimate.point + normal * refine_offset_m * np.sign(normal @ ACROSS)
         old = (model, data, 0, mesh)
         mesh = rows_along((SIDE_M, SIDE_M), spacing_m, through, estimate.direction)
-        model, data = _compile(mesh, plate_n)
+        model, data = _compile(mesh, plate_n, material)
         carry_over(old, (model, data, 0, mesh))
         refined = {
             "row_from_fold_line_mm": round(float((through - MIDDLE) @ ACROSS) * 1000, 2),
@@ -293,13 +297,17 @@ def main() -> None:
                         help="the aligned lattice's rows this far off the fold line")
     parser.add_argument("--offset-mm", type=float, default=0.0,
                         help="the refined mesh's row this far toward C from the crease it found")
+    parser.add_argument("--self-contact", choices=("triangles", "vertices"),
+                        default=PAPER.self_contact, help="how the sheet meets itself")
     args = parser.parse_args()
+    material = PaperMaterial(self_contact=args.self_contact)
     for name in args.meshes:
         mesh = mesh_named(name, args.spacing_mm / 1000, args.snap_mm / 1000, args.turn_deg)
-        row = {"mesh": name, "spacing_mm": args.spacing_mm, "plate_n": args.plate_n}
+        row = {"mesh": name, "spacing_mm": args.spacing_mm, "plate_n": args.plate_n,
+               "self_contact": args.self_contact}
         offset = args.offset_mm / 1000 if name == "refined" else None
-        print(json.dumps(row | press(mesh, args.plate_n, offset, args.spacing_mm / 1000)),
-              flush=True)
+        print(json.dumps(row | press(mesh, args.plate_n, offset, args.spacing_mm / 1000,
+                                     material)), flush=True)
 
 
 if __name__ == "__main__":
