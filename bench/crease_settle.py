@@ -29,7 +29,8 @@ from paperhand.world.sheet_mesh import lattice
 
 SIDE_M = 0.08
 MESH = lattice((SIDE_M, SIDE_M), 0.01)
-FOLD_Y = float(np.unique(MESH.points[:, 1])[len(np.unique(MESH.points[:, 1])) // 2])
+ROWS = np.unique(MESH.points[:, 1])
+FOLD_Y = float(ROWS[len(ROWS) // 2])
 PRESSES = ((0.3, 0.003), (0.6, 0.003), (0.9, 0.0), (0.6, 0.0), (0.9, 0.003))
 """(bar mass kg, bar's distance from the fold m)."""
 

@@ -75,6 +75,11 @@ class CreaseModel:
         self.vert_start = model.flex_vertadr[flex_id]
         # each edge's four vertices: its ends, then each flap's far vertex (-1 on the boundary)
         self._corners = np.hstack([self.edges, self.flaps])
+        if model.flex_bending.size != model.nflexedge * COEFFICIENTS:
+            raise RuntimeError(
+                f"mujoco {mujoco.__version__} stores flex bending in a layout the crease sets do "
+                f"not know ({model.flex_bending.size} values for {model.nflexedge} edges, not "
+                f"{COEFFICIENTS} each); install the version pyproject.toml names")
         self.bend_start = model.flex_bendingadr[flex_id]
         self.flat_bending = self.bending().copy()
         self._step = 0
@@ -83,11 +88,6 @@ class CreaseModel:
     def bending(self) -> np.ndarray:
         """(edges, 17) view of this flex's bending coefficients in the model."""
         count = len(self.edges) * COEFFICIENTS
-        if self.model.flex_bending.size != self.model.nflexedge * COEFFICIENTS:
-            raise RuntimeError(
-                f"mujoco {mujoco.__version__} stores flex bending in a layout the crease sets do "
-                f"not know ({self.model.flex_bending.size} values for {self.model.nflexedge} "
-                f"edges, not {COEFFICIENTS} each); install the version pyproject.toml names")
         block = self.model.flex_bending[self.bend_start : self.bend_start + count]
         return block.reshape(len(self.edges), COEFFICIENTS)
 

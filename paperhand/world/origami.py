@@ -166,10 +166,10 @@ class OrigamiWorld(SimWorld):
     def _compile(self) -> None:
         """A model of the scene on the current mesh, fresh data for it, and the sheet's flex."""
         origin, paper_mu, table_mu = self._materials
+        paper = PaperMaterial(friction=paper_mu, self_contact=self.params.self_contact)
         self.model = compile_model(_scene_xml(
-            self.params, self.sheet, origin, self.yaw, paper_mu, table_mu, self.corners,
-            self.mesh,
-        ), PaperMaterial(friction=paper_mu, self_contact=self.params.self_contact))
+            self.params, self.sheet, origin, self.yaw, paper, table_mu, self.corners, self.mesh,
+        ), paper)
         self.model.vis.quality.offsamples = 0
         paint_markers(self.model, self.sheet)
         self.data = mujoco.MjData(self.model)
@@ -320,14 +320,13 @@ def _scene_xml(
     sheet: SheetSpec,
     origin: np.ndarray,
     yaw: float,
-    paper_mu: float,
+    material: PaperMaterial,
     table_mu: float,
     corners: dict[str, int],
     mesh: SheetMesh,
 ) -> str:
     robot_body, actuators, sensors = dual_arm.robot_parts()
     w, h = params.camera_size_px
-    material = PaperMaterial(friction=paper_mu, self_contact=params.self_contact)
     corner_bodies = {n: f"{SHEET_NAME}_{v}" for n, v in corners.items()}
     return f"""<mujoco model="origami-table">
   <option timestep="{params.timestep_s}" integrator="discrete" solver="Newton" cone="elliptic"

@@ -11,9 +11,8 @@ point that two faces lying on each other do not define, and a creased flap left 
 layer under it keeps bouncing on them at up to 0.75 m/s; on the vertex spheres it lies still
 (``tests/test_origami_crease.py``), though nothing then stops an edge passing an edge between
 vertices. A vertex against a face is the contact cloth simulators build on, beside edge
-against edge (Bridson,
-Fedkiw and Anderson, "Robust treatment of collisions, contact and friction for cloth
-animation", SIGGRAPH 2002).
+against edge (Bridson, Fedkiw and Anderson, "Robust treatment of collisions, contact and
+friction for cloth animation", SIGGRAPH 2002).
 """
 
 from __future__ import annotations
@@ -33,6 +32,8 @@ SHEET_NAME = "paper"
 VERTEX_CONTYPE = 4
 """The collision bit of the vertex spheres: they meet the sheet's triangles and nothing else."""
 TEXTURE_PX_PER_MM = 2
+CONTACT_SOLIMP = "0.9999 0.99999 0.001"
+"""Paper's contacts, as hard as MuJoCo resolves them."""
 
 
 @dataclass(frozen=True)
@@ -53,8 +54,6 @@ class PaperMaterial:
     """Paper on paper as stiff as every other paper contact of the world: at MuJoCo's default
     (0.02 s) a 3 N press pushes an upper layer through the lower one."""
 
-
-CONTACT_SOLIMP = "0.9999 0.99999 0.001"
 
 
 def marker_squares(sheet: SheetSpec, side_mm: float = MARKER_SIDE_MM) -> dict[str, tuple[float, ...]]:
